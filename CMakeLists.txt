@@ -1,0 +1,57 @@
+cmake_minimum_required(VERSION 3.25)
+project(gibench VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: gibench measures speed, and a Debug build would measure the wrong thing.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(GIBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GIBENCH_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
+option(GIBENCH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+
+# One INTERFACE target carries the warning flags; every gibench target links it.
+add_library(gibench_warnings INTERFACE)
+target_compile_options(gibench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow
+                       -Wnon-virtual-dtor -Wconversion-null)
+if(GIBENCH_WARNINGS_AS_ERRORS)
+  target_compile_options(gibench_warnings INTERFACE -Werror)
+endif()
+
+find_package(PkgConfig REQUIRED)
+find_package(embree 3 REQUIRED)
+find_package(TBB REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(glm REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tinyobjloader REQUIRED)
+find_package(CLI11 REQUIRED)
+# OpenImageIO's CMake config is broken on Debian 12 (it names /usr/include/opencv4); use its
+# pkg-config file instead (see ENVIRONMENT.md).
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+
+# The code version (git describe, "-dirty" when the tree has changes) is regenerated on every
+# build so results never carry a stale version.
+add_custom_target(gibench_version_header
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+          -DOUTPUT=${CMAKE_BINARY_DIR}/generated/gibench_version.h
+          -P ${CMAKE_SOURCE_DIR}/cmake/write_version.cmake
+  BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/gibench_version.h
+  COMMENT "Recording the code version")
+
+add_subdirectory(common)
+add_subdirectory(algorithms)
+add_subdirectory(harness)
+
+if(GIBENCH_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(GIBENCH_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

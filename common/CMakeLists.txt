@@ -1,0 +1,26 @@
+# gibench_common: math and sampling, the scene model and loader, the Embree view, film and
+# image I/O, settings, and the Algorithm interface. Everything else depends on it.
+add_library(gibench_common STATIC
+  accel.cpp
+  bsdf.cpp
+  camera.cpp
+  features.cpp
+  film.cpp
+  image_io.cpp
+  json_reader.cpp
+  lights.cpp
+  nearest_name.cpp
+  obj_mesh.cpp
+  sampling.cpp
+  scene.cpp
+  scene_loader.cpp
+  settings.cpp
+  sphere_geometry.cpp
+  statistics.cpp
+  tile_renderer.cpp
+)
+target_include_directories(gibench_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+add_dependencies(gibench_common gibench_version_header)
+target_link_libraries(gibench_common
+  PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json glm::glm fmt::fmt
+  PRIVATE gibench_warnings PkgConfig::OIIO tinyobjloader::tinyobjloader)

@@ -1,0 +1,42 @@
+// The interface every light-transport algorithm implements (DESIGN.md, "The algorithm
+// interface"): declare what it can model, prepare once, then advance progressively.
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "common/accel.h"
+#include "common/features.h"
+#include "common/film.h"
+#include "common/settings.h"
+
+namespace gibench {
+
+struct AlgorithmInfo {
+  std::string name;
+  std::string description;
+  FeatureSet supported;               // scene features it models faithfully
+  std::vector<SettingSpec> settings;  // with defaults and ranges
+  std::string pass_unit;              // what one `advance` pass adds ("sample per pixel")
+};
+
+class Algorithm {
+ public:
+  virtual ~Algorithm() = default;
+
+  // Everything before the first pixel (photon maps, patch meshes, form factors). The harness
+  // times it as its own phase. `view` outlives the algorithm.
+  virtual void prepare(const SceneView& view, const Settings& settings, uint64_t seed) = 0;
+
+  // `passes` more progressive passes into `film`, which has the camera's resolution and
+  // holds exactly what earlier calls wrote. Deterministic for a given seed whatever the
+  // thread count.
+  virtual void advance(Film& film, int passes) = 0;
+
+  // Counters the harness records: rays cast, photons stored, bytes of its own data, ...
+  virtual nlohmann::json stats() const = 0;
+};
+
+}  // namespace gibench

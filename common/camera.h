@@ -1,0 +1,41 @@
+// The lecture's pinhole camera (CPSC 314, "Ray-tracing: generation of rays"):
+//   u = w × v,  O = C + d·w + l·u + t·v,
+//   P_ij = O + (i + 0.5)·Δu·u − (j + 0.5)·Δv·v,  Δu = (r − l)/N_x,  Δv = (t − b)/N_y,
+//   R_ij(t) = C + t·(P_ij − C).
+// Pixel (0, 0) is the top-left pixel of the image. Progressive rendering replaces the 0.5
+// offsets by jittered sub-pixel positions in [0, 1).
+#pragma once
+
+#include "common/math.h"
+#include "common/ray.h"
+#include "common/scene.h"
+
+namespace gibench {
+
+class Camera {
+ public:
+  explicit Camera(const CameraDesc& desc);
+
+  int width() const { return width_; }
+  int height() const { return height_; }
+
+  // Image-plane point for continuous pixel coordinates: (i + 0.5, j + 0.5) is the lecture's
+  // P_ij; any (x, y) in [0, N_x) × [0, N_y) lies inside the image.
+  vec3 image_plane_point(float x, float y) const;
+
+  // Ray C + t·(P − C) with the direction normalised, so t measures distance.
+  Ray generate_ray(float x, float y) const;
+
+  const vec3& position() const { return position_; }
+  const vec3& u() const { return u_; }
+  const vec3& v() const { return v_; }
+  const vec3& w() const { return w_; }
+
+ private:
+  vec3 position_, u_, v_, w_;
+  vec3 origin_;  // O: the image plane's (l, t) corner
+  float delta_u_, delta_v_;
+  int width_, height_;
+};
+
+}  // namespace gibench

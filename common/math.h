@@ -1,0 +1,70 @@
+// Small vector-math layer over GLM shared by every layer of gibench.
+//
+// Geometry is single precision (Embree works in float); film accumulation is double
+// (see film.h). Colours are linear RGB stored as vec3.
+#pragma once
+
+#include <glm/glm.hpp>
+
+#include <cmath>
+#include <cstdint>
+#include <limits>
+
+namespace gibench {
+
+using vec2 = glm::vec2;
+using vec3 = glm::vec3;
+using vec4 = glm::vec4;
+using dvec3 = glm::dvec3;
+using mat3 = glm::mat3;
+using mat4 = glm::mat4;
+using Color = glm::vec3;
+
+inline constexpr float kPi = 3.14159265358979323846f;
+inline constexpr float kInvPi = 1.0f / kPi;
+inline constexpr float kTwoPi = 2.0f * kPi;
+inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
+// Largest float below 1: what a [0,1) uniform variate can reach at most (1 - 2^-24).
+inline constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
+
+inline float max_component(const vec3& v) {
+  return std::fmax(v.x, std::fmax(v.y, v.z));
+}
+
+// Rec. 709 / sRGB luminance of a linear RGB colour.
+inline float luminance(const Color& c) {
+  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+
+inline bool is_black(const Color& c) {
+  return c.r == 0.0f && c.g == 0.0f && c.b == 0.0f;
+}
+
+inline bool is_finite(const vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+inline float safe_sqrt(float x) {
+  return std::sqrt(std::fmax(0.0f, x));
+}
+
+// Orthonormal frame around a unit normal n (local z). Duff et al., "Building an Orthonormal
+// Basis, Revisited", JCGT 6(1), 2017: branchless and continuous except at n.z = -0 / +0.
+struct Frame {
+  vec3 s, t, n;
+
+  explicit Frame(const vec3& normal) : n(normal) {
+    const float sign = std::copysign(1.0f, normal.z);
+    const float a = -1.0f / (sign + normal.z);
+    const float b = normal.x * normal.y * a;
+    s = vec3(1.0f + sign * normal.x * normal.x * a, sign * b, -sign * normal.x);
+    t = vec3(b, sign + normal.y * normal.y * a, -normal.y);
+  }
+
+  vec3 to_local(const vec3& v) const {
+    return vec3(glm::dot(v, s), glm::dot(v, t), glm::dot(v, n));
+  }
+  vec3 to_world(const vec3& v) const { return s * v.x + t * v.y + n * v.z; }
+};
+
+}  // namespace gibench

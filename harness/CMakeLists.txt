@@ -1,0 +1,16 @@
+# The gibench command-line tool.
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+add_library(gibench_harness STATIC
+  render_job.cpp
+  render_command.cpp
+  listing_commands.cpp
+)
+target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
+                      PRIVATE gibench_warnings PkgConfig::XXHASH)
+
+add_executable(gibench main.cpp)
+target_link_libraries(gibench PRIVATE gibench_harness gibench_warnings)
+target_compile_definitions(gibench PRIVATE GIBENCH_DEFAULT_SCENES_DIR="scenes")
+# The binary lands at the top of the build tree: build/gibench.
+set_target_properties(gibench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -1,0 +1,29 @@
+// The gibench subcommands. Each returns the process exit code: 0 success, 1 a failed run,
+// 2 bad usage or input (InputError, reported by main).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "harness/render_job.h"
+
+namespace gibench {
+
+struct RenderOutputOptions {
+  std::filesystem::path output;  // FILE.exr; FILE.png and FILE.json are written beside it
+  bool variance_channels = false;
+  float exposure = 0.0f;
+};
+
+// `gibench render`; with algorithm "all", every algorithm that can model the scene renders
+// it to FILE.<algorithm>.exr and those that cannot are listed with their missing features.
+int render_command(const RenderRequest& request, const RenderOutputOptions& output);
+
+// `gibench algorithms [--json]`
+int algorithms_command(bool as_json);
+
+// `gibench scenes [DIR] [--json]`
+int scenes_command(const std::filesystem::path& folder, bool as_json);
+
+}  // namespace gibench

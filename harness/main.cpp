@@ -1,0 +1,90 @@
+// gibench: a benchmark suite for global-illumination algorithms. See README.md.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <exception>
+
+#include "common/input_error.h"
+#include "common/settings.h"
+#include "harness/commands.h"
+
+#ifndef GIBENCH_DEFAULT_SCENES_DIR
+#define GIBENCH_DEFAULT_SCENES_DIR "scenes"
+#endif
+
+int main(int argc, char** argv) {
+  using namespace gibench;
+  CLI::App app{
+      "gibench — measures what global-illumination algorithms cost and how wrong "
+      "they are.\nExit codes: 0 ok, 1 failed run, 2 bad usage or input."};
+  app.require_subcommand(1);
+
+  // render
+  RenderRequest request;
+  RenderOutputOptions output;
+  std::string resolution;
+  std::vector<std::string> set_values;
+  uint64_t spp = 0;
+  double seconds = 0.0;
+  CLI::App* render = app.add_subcommand("render", "Render one scene with one algorithm (or all)");
+  render->add_option("--scene", request.scene_file, "Scene file (JSON)")->required();
+  render
+      ->add_option("--algorithm", request.algorithm,
+                   "Algorithm name (see `gibench algorithms`), or 'all'")
+      ->required();
+  auto* spp_option = render->add_option("--spp", spp, "Samples (passes) per pixel")
+                         ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
+  auto* time_option = render->add_option("--time", seconds, "Render-time budget in seconds")
+                          ->check(CLI::Range(1e-6, 1e7));
+  spp_option->excludes(time_option);
+  render->add_option("--output", output.output, "Output EXR; PNG and JSON go beside it")
+      ->required();
+  render->add_option("--resolution", resolution, "WIDTHxHEIGHT, overrides the scene's");
+  render->add_option("--seed", request.seed, "Random seed");
+  render->add_option("--threads", request.threads, "Worker threads (0: all)")
+      ->check(CLI::Range(0, 4096));
+  render->add_option("--set", set_values, "Algorithm setting key=value (repeatable)");
+  render->add_flag("--variance", output.variance_channels,
+                   "Add per-pixel variance-of-the-mean channels to the EXR");
+  render->add_option("--exposure", output.exposure, "PNG preview exposure in stops")
+      ->check(CLI::Range(-64.0, 64.0));
+
+  bool as_json = false;
+  CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
+  algorithms->add_flag("--json", as_json, "Print JSON");
+
+  std::string scenes_dir = GIBENCH_DEFAULT_SCENES_DIR;
+  CLI::App* scenes = app.add_subcommand("scenes", "List scenes, their features, who runs them");
+  scenes->add_option("dir", scenes_dir, "Folder of scene files");
+  scenes->add_flag("--json", as_json, "Print JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return 2;
+  }
+
+  try {
+    if (*render) {
+      if (!spp_option->empty()) request.budget.samples_per_pixel = spp;
+      if (!time_option->empty()) request.budget.seconds = seconds;
+      if (!resolution.empty()) request.resolution = parse_resolution(resolution);
+      for (const std::string& kv : set_values) add_key_value(request.settings, kv);
+      return render_command(request, output);
+    }
+    if (*algorithms) return algorithms_command(as_json);
+    if (*scenes) return scenes_command(scenes_dir, as_json);
+  } catch (const InputError& e) {
+    std::fprintf(stderr, "gibench: error: %s\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gibench: run failed: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

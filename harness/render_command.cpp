@@ -1,0 +1,71 @@
+#include <cstdio>
+
+#include "algorithms/registry.h"
+#include "common/image_io.h"
+#include "common/input_error.h"
+#include "harness/commands.h"
+
+namespace gibench {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+int render_one(const RenderRequest& request, const RenderOutputOptions& options) {
+  RenderOutcome outcome = run_render(request);
+  const fs::path exr = options.output;
+  fs::path png = exr, sidecar = exr;
+  png.replace_extension(".png");
+  sidecar.replace_extension(".json");
+  write_exr(exr, *outcome.film, ExrOptions{options.variance_channels});
+  write_png(png, *outcome.film, options.exposure);
+  outcome.record["outputs"] = {{"exr", exr.string()},
+                               {"png", png.string()},
+                               {"variance_channels", options.variance_channels},
+                               {"png_exposure_stops", options.exposure}};
+  // The sidecar goes last: its presence says the images beside it are complete.
+  write_text_file_atomically(sidecar, outcome.record.dump(2) + "\n");
+  const auto& t = outcome.record["time_seconds"];
+  std::printf("%s: %s, %llu %s in %.3f s (prepare %.3f s) -> %s\n", request.algorithm.c_str(),
+              outcome.record["scene"]["name"].get<std::string>().c_str(),
+              static_cast<unsigned long long>(outcome.record["passes"].get<uint64_t>()),
+              outcome.record["pass_unit"].get<std::string>().c_str(), t["render"].get<double>(),
+              t["prepare"].get<double>(), exr.string().c_str());
+  if (outcome.failed) {
+    std::fprintf(stderr, "gibench: error: %s: %s\n", request.algorithm.c_str(),
+                 outcome.record["failure"].get<std::string>().c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int render_command(const RenderRequest& request, const RenderOutputOptions& options) {
+  if (options.output.extension() != ".exr")
+    throw InputError("--output", options.output.string(), "expected a file name ending in .exr");
+  if (request.algorithm != "all") return render_one(request, options);
+
+  // Every algorithm that can model the scene; the rest are named with what they lack.
+  const Scene scene = load_scene_for_render(request.scene_file, request.resolution);
+  const FeatureSet required = required_features(scene);
+  int status = 0;
+  for (const AlgorithmEntry& entry : algorithm_table()) {
+    const AlgorithmInfo info = entry.info();
+    const FeatureSet missing = required.missing_from(info.supported);
+    if (!missing.empty()) {
+      std::printf("%s: not applicable: lacks %s\n", info.name.c_str(),
+                  join_feature_names(missing).c_str());
+      continue;
+    }
+    RenderRequest one = request;
+    one.algorithm = info.name;
+    RenderOutputOptions out = options;
+    out.output =
+        options.output.parent_path() / (options.output.stem().string() + "." + info.name + ".exr");
+    status = std::max(status, render_one(one, out));
+  }
+  return status;
+}
+
+}  // namespace gibench

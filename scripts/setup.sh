@@ -1,0 +1,34 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package gibench needs to build, test and benchmark.
+# Idempotent: packages already present are skipped, apt-get update runs only when something
+# is missing. Needs root (or sudo).
+set -euo pipefail
+
+packages=(
+  build-essential cmake ninja-build pkg-config git
+  libembree-dev libtbb-dev
+  libopenimageio-dev libopenexr-dev
+  libglm-dev nlohmann-json3-dev
+  libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev
+  libgtest-dev libbenchmark-dev
+  clang-format
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if ((${#missing[@]} == 0)); then
+  echo "setup: all ${#packages[@]} packages already installed"
+  exit 0
+fi
+
+SUDO=""
+if [[ $(id -u) -ne 0 ]]; then SUDO="sudo"; fi
+echo "setup: installing ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# One executable per test file, each registered with ctest test by test.
+function(gibench_add_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE gibench_algorithms gibench_common gibench_warnings
+                        GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE
+    GIBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}" GIBENCH_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+gibench_add_test(test_sampling test_sampling.cpp)
+gibench_add_test(test_statistics test_statistics.cpp)
+gibench_add_test(test_scene_loader test_scene_loader.cpp)
+gibench_add_test(test_camera test_camera.cpp)
+gibench_add_test(test_intersection test_intersection.cpp)
+gibench_add_test(test_bsdf test_bsdf.cpp)
+gibench_add_test(test_film test_film.cpp)
+gibench_add_test(test_path_tracer test_path_tracer.cpp)
+gibench_add_test(test_light_sampling test_light_sampling.cpp)

@@ -1,0 +1,76 @@
+// Statistical comparisons used by the analytic-scene tests (TESTING.md).
+#pragma once
+
+#include <cmath>
+#include <functional>
+
+#include "common/film.h"
+#include "common/statistics.h"
+
+namespace gibench::testing {
+
+// Mean of every sample of one channel over the whole film, with its standard error from the
+// pooled sample variance. Valid when all samples share one distribution (furnace scenes).
+struct PooledMean {
+  double mean = 0.0, standard_error = 0.0;
+  uint64_t samples = 0;
+  // The standard error is floored at `relative_floor`·|expected|: with many samples of a
+  // low-variance estimator the z-test would otherwise resolve float rounding (~1e-7
+  // relative), which is not what it tests.
+  double z_against(double expected, double relative_floor = 1e-6) const {
+    const double floor = relative_floor * std::fabs(expected);
+    return (mean - expected) / std::sqrt(standard_error * standard_error + floor * floor);
+  }
+};
+
+inline PooledMean pooled_mean(const Film& film, int channel) {
+  double sum = 0.0, sum_sq = 0.0;
+  uint64_t n = 0;
+  for (int y = 0; y < film.height(); ++y) {
+    for (int x = 0; x < film.width(); ++x) {
+      const PixelAccumulator& p = film.pixel(x, y);
+      sum += p.sum[channel];
+      sum_sq += p.sum_of_squares[channel];
+      n += p.samples;
+    }
+  }
+  PooledMean out;
+  out.samples = n;
+  out.mean = sum / static_cast<double>(n);
+  const double variance =
+      (sum_sq - sum * sum / static_cast<double>(n)) / static_cast<double>(n - 1);
+  out.standard_error = std::sqrt(std::max(variance, 0.0) / static_cast<double>(n));
+  return out;
+}
+
+// Per-pixel Z-test (Mitsuba 3's render test, TESTING.md): z = |mean − expected| /
+// sqrt(var/n), variance floored at `variance_floor`, Šidák-corrected α over every
+// pixel×channel test. Returns the fraction of tests that pass.
+inline double pixel_z_test_pass_fraction(const Film& film,
+                                         const std::function<dvec3(int, int)>& expected,
+                                         double alpha = 0.01, double variance_floor = 1e-4) {
+  const size_t tests = film.pixel_count() * 3;
+  const double alpha_per_test = stats::sidak_alpha(alpha, tests);
+  size_t passed = 0;
+  for (int y = 0; y < film.height(); ++y) {
+    for (int x = 0; x < film.width(); ++x) {
+      const dvec3 mean = film.mean(x, y);
+      const dvec3 variance = film.sample_variance(x, y);
+      const double n = static_cast<double>(film.pixel(x, y).samples);
+      const dvec3 want = expected(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double se = std::sqrt(std::max(variance[c], variance_floor) / n);
+        const double p = stats::normal_two_sided_p((mean[c] - want[c]) / se);
+        if (p > alpha_per_test) ++passed;
+      }
+    }
+  }
+  return static_cast<double>(passed) / static_cast<double>(tests);
+}
+
+// Two-sided critical |z| for family-wise α over `tests` tests.
+inline double critical_z(double alpha, size_t tests) {
+  return stats::normal_quantile(1.0 - 0.5 * stats::sidak_alpha(alpha, tests));
+}
+
+}  // namespace gibench::testing

@@ -1,0 +1,237 @@
+// Ray queries through the Embree scene view: analytic spheres, triangles, quads and
+// instances, including grazing rays, plus the robust ray-spawn offset.
+#include <gtest/gtest.h>
+
+#include "common/accel.h"
+#include "common/ray_spawn.h"
+#include "common/sphere_geometry.h"
+#include "scene_builders.h"
+
+namespace gibench {
+namespace {
+
+using testing::add_material;
+using testing::make_quad;
+using testing::make_sphere;
+using testing::make_triangle;
+
+Scene empty_scene() {
+  Scene scene;
+  add_material(scene, MaterialKind::Diffuse, Color(0.5f));
+  return scene;
+}
+
+Ray make_ray(vec3 origin, vec3 direction) {
+  Ray r;
+  r.origin = origin;
+  r.direction = glm::normalize(direction);
+  return r;
+}
+
+TEST(RaySphere, HitsAtTheQuadraticRoot) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(make_sphere(vec3(0.0f, 0.0f, 5.0f), 1.0f, 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f)), hit));
+  EXPECT_NEAR(hit.t, 4.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(hit.position - vec3(0.0f, 0.0f, 4.0f)), 0.0f, 1e-5f);
+  EXPECT_NEAR(glm::length(hit.geometric_normal - vec3(0.0f, 0.0f, -1.0f)), 0.0f, 1e-5f);
+  // Off-axis: hit point lies on the sphere, normal is radial.
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.0f), vec3(0.1f, 0.05f, 1.0f)), hit));
+  EXPECT_NEAR(glm::length(hit.position - vec3(0.0f, 0.0f, 5.0f)), 1.0f, 1e-5f);
+  EXPECT_NEAR(glm::dot(hit.geometric_normal, glm::normalize(hit.position - vec3(0, 0, 5))), 1.0f,
+              1e-5f);
+  // Clear miss.
+  EXPECT_FALSE(view.intersect(make_ray(vec3(0.0f), vec3(0.0f, 1.0f, 0.0f)), hit));
+}
+
+TEST(RaySphere, FromInsideHitsTheFarSide) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(make_sphere(vec3(0.0f), 2.0f, 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.5f, 0.0f, 0.0f), vec3(1.0f, 0.0f, 0.0f)), hit));
+  EXPECT_NEAR(hit.t, 1.5f, 1e-5f);
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.5f, 0.0f, 0.0f), vec3(-1.0f, 0.0f, 0.0f)), hit));
+  EXPECT_NEAR(hit.t, 2.5f, 1e-5f);
+}
+
+TEST(RaySphere, GrazingRays) {
+  // Rays at perpendicular distance r(1 ± 1e-4) from the centre: just inside hits near the
+  // tangent point, just outside misses.
+  Scene scene = empty_scene();
+  scene.shapes.push_back(make_sphere(vec3(0.0f, 0.0f, 10.0f), 1.0f, 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  EXPECT_TRUE(view.intersect(make_ray(vec3(0.9999f, 0.0f, 0.0f), vec3(0, 0, 1)), hit));
+  EXPECT_NEAR(hit.position.x, 0.9999f, 1e-4f);
+  EXPECT_NEAR(hit.position.z, 10.0f, 0.02f);
+  EXPECT_FALSE(view.intersect(make_ray(vec3(1.0001f, 0.0f, 0.0f), vec3(0, 0, 1)), hit));
+}
+
+TEST(RaySphere, QuadraticIsAccurateFarAway) {
+  // A small sphere seen from 1e6 away: the naive b² − 4ac loses all digits; the
+  // Haines et al. form keeps the hit on the surface.
+  const Sphere sphere{vec3(0.0f, 0.0f, 1e6f), 1.0f};
+  const auto roots = intersect_sphere(sphere, vec3(0.0f), vec3(0.0f, 0.0f, 1.0f));
+  ASSERT_TRUE(roots.has_value());
+  EXPECT_NEAR(roots->t0, 1e6 - 1.0, 1e-2);
+  EXPECT_NEAR(roots->t1, 1e6 + 1.0, 1e-2);
+  const auto grazing = intersect_sphere(sphere, vec3(0.5f, 0.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f));
+  ASSERT_TRUE(grazing.has_value());
+  EXPECT_NEAR(grazing->t1 - grazing->t0, 2.0 * std::sqrt(0.75), 1e-3);
+}
+
+TEST(RayTriangle, HitPointFromBarycentricsAndOrientation) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(
+      make_triangle(vec3(-1.0f, -1.0f, 3.0f), vec3(1.0f, -1.0f, 3.0f), vec3(0.0f, 1.0f, 3.0f), 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.2f, 0.1f, 0.0f), vec3(0, 0, 1)), hit));
+  EXPECT_NEAR(hit.t, 3.0f, 1e-6f);
+  EXPECT_NEAR(glm::length(hit.position - vec3(0.2f, 0.1f, 3.0f)), 0.0f, 1e-6f);
+  // (p1 − p0) × (p2 − p0) points along +z.
+  EXPECT_NEAR(glm::length(hit.geometric_normal - vec3(0, 0, 1)), 0.0f, 1e-6f);
+  EXPECT_FALSE(view.intersect(make_ray(vec3(0.9f, 0.9f, 0.0f), vec3(0, 0, 1)), hit));
+}
+
+TEST(RayTriangle, GrazingAndEdgeRays) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(
+      make_triangle(vec3(-1.0f, 0.0f, -1.0f), vec3(1.0f, 0.0f, -1.0f), vec3(0.0f, 0.0f, 1.0f), 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  // Nearly parallel to the plane (1e-3 rad): still hits, exactly on the plane.
+  const vec3 dir = glm::normalize(vec3(0.0f, -1e-3f, 1.0f));
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.0f, 1e-3f, -1.0f), dir), hit));
+  EXPECT_NEAR(hit.position.y, 0.0f, 1e-6f);
+  // Exactly in the plane: no hit (and no NaN).
+  EXPECT_FALSE(view.intersect(make_ray(vec3(0.0f, 0.0f, -2.0f), vec3(0, 0, 1)), hit));
+}
+
+TEST(RayQuad, SharedEdgeIsWatertight) {
+  // Mitsuba's check (TESTING.md): a quad of two triangles rotated 90° about (1,1,1); rays
+  // aimed at the midpoint of the shared diagonal must all hit with RTC_SCENE_FLAG_ROBUST.
+  Scene scene = empty_scene();
+  const mat3 rotation =
+      mat3(glm::rotate(mat4(1.0f), glm::radians(90.0f), glm::normalize(vec3(1.0f, 1.0f, 1.0f))));
+  const vec3 p0 = rotation * vec3(-1, -1, 0), p1 = rotation * vec3(1, -1, 0),
+             p2 = rotation * vec3(1, 1, 0), p3 = rotation * vec3(-1, 1, 0);
+  scene.shapes.push_back(make_quad(p0, p1, p2, p3, 0));
+  const SceneView view(scene);
+  const vec3 target = 0.5f * (p0 + p2);  // on the shared edge (0, 2)
+  const vec3 normal = glm::normalize(glm::cross(p1 - p0, p2 - p0));
+  const Frame frame(normal);
+  int hits = 0, total = 0;
+  for (int i = 0; i < 32; ++i) {
+    for (int j = 0; j < 32; ++j) {
+      // Cosine-distributed directions above the quad (Malley's method on a grid).
+      const float r = std::sqrt((static_cast<float>(i) + 0.5f) / 32.0f);
+      const float phi = kTwoPi * (static_cast<float>(j) + 0.5f) / 32.0f;
+      const vec3 local(r * std::cos(phi), r * std::sin(phi), safe_sqrt(1.0f - r * r));
+      const vec3 from = target + 2.0f * frame.to_world(local);
+      SurfaceHit hit;
+      hits += view.intersect(make_ray(from, target - from), hit) ? 1 : 0;
+      ++total;
+    }
+  }
+  EXPECT_EQ(hits, total);
+}
+
+TEST(Instances, RaysMoveToObjectSpaceShadingInWorld) {
+  Scene scene = empty_scene();
+  Prototype prototype;
+  prototype.name = "unit";
+  prototype.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
+  prototype.shapes.push_back(
+      make_quad(vec3(-1, -1, 0), vec3(1, -1, 0), vec3(1, 1, 0), vec3(-1, 1, 0), 0));
+  scene.prototypes.push_back(prototype);
+  // Sphere of radius 2 at (10, 0, 0); the quad squashed in y by the non-uniform scale.
+  Instance instance;
+  instance.prototype = 0;
+  instance.object_to_world = glm::translate(mat4(1.0f), vec3(10.0f, 0.0f, 0.0f)) *
+                             glm::scale(mat4(1.0f), vec3(2.0f, 2.0f, 2.0f));
+  scene.instances.push_back(instance);
+  Instance squashed;
+  squashed.prototype = 0;
+  squashed.object_to_world = glm::translate(mat4(1.0f), vec3(-10.0f, 0.0f, 0.0f)) *
+                             glm::scale(mat4(1.0f), vec3(1.0f, 3.0f, 1.0f));
+  scene.instances.push_back(squashed);
+  const SceneView view(scene);
+
+  SurfaceHit hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(10.0f, 0.0f, -10.0f), vec3(0, 0, 1)), hit));
+  EXPECT_NEAR(hit.t, 8.0f, 1e-4f);
+  EXPECT_NEAR(glm::length(hit.position - vec3(10.0f, 0.0f, -2.0f)), 0.0f, 1e-4f);
+  EXPECT_NEAR(glm::length(hit.geometric_normal - vec3(0, 0, -1)), 0.0f, 1e-5f);
+  // Off-centre ray on the scaled sphere: the world hit is on the radius-2 sphere.
+  ASSERT_TRUE(view.intersect(make_ray(vec3(11.0f, 0.5f, -10.0f), vec3(0, 0, 1)), hit));
+  EXPECT_NEAR(glm::length(hit.position - vec3(10.0f, 0.0f, 0.0f)), 2.0f, 1e-4f);
+
+  // The squashed instance is an ellipsoid with semi-axis 3 in y: a ray at y = 2.5 hits it.
+  ASSERT_TRUE(view.intersect(make_ray(vec3(-10.0f, 2.5f, -10.0f), vec3(0, 0, 1)), hit));
+  const vec3 local = hit.position - vec3(-10.0f, 0.0f, 0.0f);
+  EXPECT_NEAR(local.x * local.x + local.y * local.y / 9.0f + local.z * local.z, 1.0f, 1e-4f);
+  // Normals transform by the inverse transpose: ∝ (x, y/9, z).
+  const vec3 expected = glm::normalize(vec3(local.x, local.y / 9.0f, local.z));
+  EXPECT_NEAR(glm::dot(hit.geometric_normal, expected), 1.0f, 1e-4f);
+}
+
+TEST(RaySpawn, OffsetLeavesTheSurfaceAtEveryScale) {
+  for (float scale : {1e-4f, 1e-2f, 1.0f, 1e2f, 1e4f, 1e6f}) {
+    Scene scene = empty_scene();
+    scene.shapes.push_back(make_sphere(vec3(3.0f * scale, 0.0f, 0.0f), scale, 0));
+    const SceneView view(scene);
+    SurfaceHit hit;
+    ASSERT_TRUE(view.intersect(make_ray(vec3(0.0f), vec3(1.0f, 0.01f, 0.02f)), hit));
+    // Leaving outwards must not re-hit the sphere; going inwards must hit the far side.
+    const vec3 outward = glm::normalize(hit.geometric_normal + vec3(0.0f, 0.3f, 0.0f));
+    SurfaceHit again;
+    EXPECT_FALSE(view.intersect(view.spawn_ray(hit, outward), again)) << scale;
+    const vec3 inward = -hit.geometric_normal;
+    ASSERT_TRUE(view.intersect(view.spawn_ray(hit, inward), again)) << scale;
+    EXPECT_NEAR(again.t, 2.0f * scale, 1e-3f * scale) << scale;
+    // A shadow ray to a point behind the hit is not blocked by the surface itself.
+    EXPECT_FALSE(view.occluded(view.spawn_ray_to(hit, vec3(0.0f)))) << scale;
+  }
+}
+
+TEST(RaySpawn, OffsetExceedsTheErrorBoundAndScalesWithThePoint) {
+  const vec3 n = glm::normalize(vec3(1.0f, -1.0f, 0.5f));
+  for (float magnitude : {1e-8f, 1e-3f, 1.0f, 1e4f, 1e8f}) {
+    const vec3 p = magnitude * vec3(0.7f, -0.3f, 0.2f);
+    const vec3 error = sphere_point_error(p);
+    const vec3 above = offset_ray_origin(p, error, n, n);
+    const vec3 below = offset_ray_origin(p, error, n, -n);
+    // Every point of the error box around p lies behind the new origin along n.
+    const float reach = glm::dot(glm::abs(n), error);
+    EXPECT_GT(glm::dot(above - p, n), reach * 0.999f) << magnitude;
+    EXPECT_LT(glm::dot(below - p, n), -reach * 0.999f) << magnitude;
+    // ... and the move is tiny relative to the point: a few float roundings.
+    EXPECT_LT(glm::length(above - p), 1e-5f * magnitude) << magnitude;
+  }
+}
+
+TEST(Occlusion, ShadowRaysSeeBlockersButNotTheirEnds) {
+  Scene scene = empty_scene();
+  // A floor, and a blocker quad at y = 1 over x in [0.5, 1.5].
+  scene.shapes.push_back(
+      make_quad(vec3(-2, 0, -2), vec3(-2, 0, 2), vec3(2, 0, 2), vec3(2, 0, -2), 0));
+  scene.shapes.push_back(
+      make_quad(vec3(0.5f, 1, -1), vec3(0.5f, 1, 1), vec3(1.5f, 1, 1), vec3(1.5f, 1, -1), 0));
+  const SceneView view(scene);
+  SurfaceHit floor_hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.0f, 0.5f, 0.0f), vec3(0, -1, 0)), floor_hit));
+  EXPECT_FALSE(view.occluded(view.spawn_ray_to(floor_hit, vec3(-1.0f, 2.0f, 0.1f))));
+  EXPECT_TRUE(view.occluded(view.spawn_ray_to(floor_hit, vec3(2.0f, 2.0f, 0.0f))));
+  // A target on the blocker itself (pulled off it by its normal and error): not occluded.
+  SurfaceHit blocker_hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(1.0f, 2.0f, 0.0f), vec3(0, -1, 0)), blocker_hit));
+  EXPECT_FALSE(view.occluded(view.spawn_ray_to(
+      floor_hit, blocker_hit.position, blocker_hit.geometric_normal, blocker_hit.position_error)));
+}
+
+}  // namespace
+}  // namespace gibench

@@ -1,0 +1,255 @@
+// The path tracer against closed forms (TESTING.md "Analytic scenes"), each statistical test
+// paired with a deliberately broken input that it must reject.
+#include <gtest/gtest.h>
+
+#include "common/camera.h"
+#include "common/scene_loader.h"
+#include "scene_builders.h"
+#include "statistical_checks.h"
+
+namespace gibench {
+namespace {
+
+using testing::add_material;
+using testing::critical_z;
+using testing::make_camera;
+using testing::make_quad;
+using testing::make_sphere;
+using testing::pixel_z_test_pass_fraction;
+using testing::pooled_mean;
+using testing::render;
+
+// Closed diffuse sphere of albedo ρ emitting Le = 1 everywhere (two-sided), seen from its
+// centre. Every sample has the same distribution by symmetry.
+Scene furnace(float albedo) {
+  Scene scene;
+  add_material(scene, MaterialKind::Diffuse, Color(albedo));
+  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
+  sphere.emission = Color(1.0f);
+  sphere.two_sided_emission = true;
+  scene.shapes.push_back(sphere);
+  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
+  return scene;
+}
+
+// L_D = Le (1 − ρ^(D+1)) / (1 − ρ); D < 0 means unlimited: Le / (1 − ρ).
+double furnace_radiance(double albedo, int max_bounces) {
+  if (max_bounces < 0) return 1.0 / (1.0 - albedo);
+  return (1.0 - std::pow(albedo, max_bounces + 1)) / (1.0 - albedo);
+}
+
+struct FurnaceCase {
+  float albedo;
+  int max_bounces;
+  int spp;
+};
+
+// Every furnace z-test in this file shares one family-wise α = 0.01.
+constexpr size_t kFurnaceTests = 8;
+
+class Furnace : public ::testing::TestWithParam<FurnaceCase> {};
+
+TEST_P(Furnace, MatchesClosedForm) {
+  const FurnaceCase c = GetParam();
+  const Film film =
+      render(furnace(c.albedo), "path", c.spp, 7, {{"max_bounces", std::to_string(c.max_bounces)}});
+  const double expected = furnace_radiance(c.albedo, c.max_bounces);
+  const double z_limit = critical_z(0.01, kFurnaceTests);
+  EXPECT_EQ(film.total_nonfinite_samples(), 0u);
+  for (int channel = 0; channel < 3; ++channel) {
+    const auto m = pooled_mean(film, channel);
+    if (m.standard_error == 0.0) {  // a deterministic estimate must be exact
+      EXPECT_EQ(m.mean, expected);
+      continue;
+    }
+    EXPECT_LT(std::fabs(m.z_against(expected)), z_limit)
+        << "mean " << m.mean << " ± " << m.standard_error << ", expected " << expected;
+  }
+
+  // Mutation check: the same estimator on a scene whose albedo is 3% low must be rejected
+  // against the unmodified closed form (a 0.97 albedo bug).
+  if (c.max_bounces != 0) {
+    const Film broken = render(furnace(0.97f * c.albedo), "path", c.spp, 7,
+                               {{"max_bounces", std::to_string(c.max_bounces)}});
+    const auto m = pooled_mean(broken, 0);
+    EXPECT_GT(std::fabs(m.z_against(expected)), z_limit)
+        << "a 3% albedo error went unnoticed: " << m.mean << " ± " << m.standard_error;
+  }
+}
+
+std::string furnace_case_name(const ::testing::TestParamInfo<FurnaceCase>& info) {
+  const FurnaceCase& c = info.param;
+  return "albedo" + std::to_string(static_cast<int>(std::lround(c.albedo * 100))) + "_bounces" +
+         (c.max_bounces < 0 ? std::string("Unlimited") : std::to_string(c.max_bounces));
+}
+
+INSTANTIATE_TEST_SUITE_P(PathTracer, Furnace,
+                         ::testing::Values(FurnaceCase{0.5f, 0, 4},    // emission only
+                                           FurnaceCase{0.5f, 1, 64},   // direct light
+                                           FurnaceCase{0.5f, 8, 128},  // truncated
+                                           FurnaceCase{0.9f, 8, 128}, FurnaceCase{0.99f, 16, 128},
+                                           FurnaceCase{0.5f, -1, 128},    // unlimited:
+                                           FurnaceCase{0.9f, -1, 128},    // roulette alone
+                                           FurnaceCase{0.99f, -1, 256}),  // ends paths
+                         furnace_case_name);
+
+TEST(PathTracer, EmissionOnlyFurnaceIsExact) {
+  const Film film = render(furnace(0.5f), "path", 4, 1, {{"max_bounces", "0"}});
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) EXPECT_EQ(film.mean(x, y), dvec3(1.0));
+}
+
+// Point light of intensity I above a diffuse plane of albedo ρ: L = (ρ/π) I cosθ / r².
+struct PlaneSetup {
+  Scene scene;
+  vec3 light;
+  Color intensity;
+  float albedo;
+};
+
+PlaneSetup point_light_over_plane(float intensity_scale) {
+  PlaneSetup s;
+  s.albedo = 0.6f;
+  s.light = vec3(0.3f, 1.2f, 0.4f);
+  s.intensity = Color(2.0f, 3.0f, 4.0f);
+  add_material(s.scene, MaterialKind::Diffuse, Color(s.albedo));
+  const float e = 100.0f;
+  s.scene.shapes.push_back(
+      make_quad(vec3(-e, 0, -e), vec3(-e, 0, e), vec3(e, 0, e), vec3(e, 0, -e), 0));
+  s.scene.point_lights.push_back({s.light, s.intensity * intensity_scale});
+  s.scene.camera = make_camera(vec3(0.0f, 2.0f, -2.5f), vec3(0.0f, -2.0f, 2.5f), 50.0f, 24, 24);
+  return s;
+}
+
+// The pixel's expected value: the closed form averaged over its footprint (the camera
+// jitters uniformly inside the pixel), by a 16×16 midpoint rule.
+dvec3 plane_pixel_expectation(const PlaneSetup& s, const Camera& camera, int x, int y) {
+  dvec3 sum(0.0);
+  constexpr int kSub = 16;
+  for (int j = 0; j < kSub; ++j) {
+    for (int i = 0; i < kSub; ++i) {
+      const Ray ray = camera.generate_ray(static_cast<float>(x) + (i + 0.5f) / kSub,
+                                          static_cast<float>(y) + (j + 0.5f) / kSub);
+      const double t = -static_cast<double>(ray.origin.y) / ray.direction.y;
+      if (!(t > 0.0)) continue;
+      const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
+      const glm::dvec3 to_light = glm::dvec3(s.light) - p;
+      const double r2 = glm::dot(to_light, to_light);
+      const double cos_theta = to_light.y / std::sqrt(r2);
+      sum += (s.albedo / glm::pi<double>()) * glm::dvec3(s.intensity) * cos_theta / r2;
+    }
+  }
+  return sum / double(kSub * kSub);
+}
+
+TEST(PathTracer, PointLightOverPlaneMatchesInverseSquareLaw) {
+  const PlaneSetup setup = point_light_over_plane(1.0f);
+  const Camera camera(setup.scene.camera);
+  auto expected = [&](int x, int y) { return plane_pixel_expectation(setup, camera, x, y); };
+
+  const Film film = render(setup.scene, "path", 64, 3, {{"max_bounces", "1"}});
+  EXPECT_GE(pixel_z_test_pass_fraction(film, expected), 0.9975);
+
+  // Mutation: a light 2% too bright must fail the same test.
+  const Film brighter =
+      render(point_light_over_plane(1.02f).scene, "path", 64, 3, {{"max_bounces", "1"}});
+  EXPECT_LT(pixel_z_test_pass_fraction(brighter, expected), 0.9975);
+}
+
+// A non-absorbing glass sphere under a uniform background of radiance 1 renders as exactly
+// 1 in expectation everywhere: Fresnel, total internal reflection and the 1/η² radiance
+// scaling must balance (TESTING.md, smooth-dielectric furnace).
+Scene glass_furnace(MaterialKind kind, float albedo) {
+  Scene scene;
+  add_material(scene, kind, Color(albedo), 1.5f);
+  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
+  scene.background = Color(1.0f);
+  scene.camera = make_camera(vec3(0.0f, 0.0f, -3.0f), vec3(0.0f, 0.0f, 1.0f), 45.0f, 16, 16);
+  return scene;
+}
+
+TEST(PathTracer, DielectricFurnaceIsOne) {
+  const size_t tests = 2;
+  const double z_limit = critical_z(0.01, tests);
+  const Film film = render(glass_furnace(MaterialKind::Dielectric, 1.0f), "path", 128, 5,
+                           {{"max_bounces", "-1"}});
+  EXPECT_LT(std::fabs(pooled_mean(film, 1).z_against(1.0)), z_limit);
+  // Every pixel too: the per-pixel Z-test against 1.
+  EXPECT_GE(pixel_z_test_pass_fraction(film, [](int, int) { return dvec3(1.0); }), 0.9975);
+
+  // Mutation: a mirror sphere with 97% reflectance is not energy-conserving and must fail.
+  const Film lossy =
+      render(glass_furnace(MaterialKind::Mirror, 0.97f), "path", 128, 5, {{"max_bounces", "-1"}});
+  EXPECT_GT(std::fabs(pooled_mean(lossy, 1).z_against(1.0)), z_limit);
+}
+
+TEST(PathTracer, SameImageForOneAndTwoThreads) {
+  const Scene scene = [] {
+    Scene s = load_scene(std::string(GIBENCH_SCENES_DIR) + "/cornell-spheres.json");
+    s.camera.width = 32;
+    s.camera.height = 32;
+    return s;
+  }();
+  const Film one = render(scene, "path", 4, 11, {}, 1);
+  const Film two = render(scene, "path", 4, 11, {}, 2);
+  for (int y = 0; y < one.height(); ++y) {
+    for (int x = 0; x < one.width(); ++x) {
+      const PixelAccumulator& a = one.pixel(x, y);
+      const PixelAccumulator& b = two.pixel(x, y);
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(a.sum[c], b.sum[c]) << x << "," << y;
+        ASSERT_EQ(a.sum_of_squares[c], b.sum_of_squares[c]);
+      }
+    }
+  }
+  // And a different seed gives a different image.
+  const Film other = render(scene, "path", 4, 12, {}, 2);
+  bool differs = false;
+  for (int y = 0; y < one.height() && !differs; ++y)
+    for (int x = 0; x < one.width() && !differs; ++x)
+      differs = one.pixel(x, y).sum[0] != other.pixel(x, y).sum[0];
+  EXPECT_TRUE(differs);
+}
+
+TEST(PathTracer, ProgressiveAdvancesEqualOneBigAdvance) {
+  // advance(2) + advance(2) must give the same film as advance(4): samples are indexed by
+  // their global sample number, not by the call.
+  const Scene scene = furnace(0.7f);
+  const AlgorithmEntry& entry = find_algorithm("path");
+  const SceneView view(scene);
+  const Settings settings = Settings::resolve(entry.info().settings, {}, "path");
+  auto a = entry.create();
+  a->prepare(view, settings, 9);
+  Film split(scene.camera.width, scene.camera.height);
+  a->advance(split, 2);
+  a->advance(split, 2);
+  const Film whole = render(scene, "path", 4, 9);
+  for (int y = 0; y < split.height(); ++y)
+    for (int x = 0; x < split.width(); ++x)
+      ASSERT_EQ(split.pixel(x, y).sum[0], whole.pixel(x, y).sum[0]);
+  EXPECT_EQ(a->stats()["samples_per_pixel"], 4);
+}
+
+TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
+  const Scene scene = furnace(0.5f);
+  const AlgorithmEntry& entry = find_algorithm("path");
+  const SceneView view(scene);
+  auto a = entry.create();
+  a->prepare(view, Settings::resolve(entry.info().settings, {{"max_bounces", "2"}}, "path"), 1);
+  Film film(scene.camera.width, scene.camera.height);
+  a->advance(film, 3);
+  const auto stats = a->stats();
+  const uint64_t paths = 8 * 8 * 3;
+  EXPECT_EQ(stats["camera_rays"], paths);
+  EXPECT_EQ(stats["paths_ended"]["max_bounces"].get<uint64_t>() +
+                stats["paths_ended"]["russian_roulette"].get<uint64_t>() +
+                stats["paths_ended"]["escaped"].get<uint64_t>() +
+                stats["paths_ended"]["absorbed"].get<uint64_t>(),
+            paths);
+  // Closed sphere: nothing escapes; with max_bounces 2 and roulette from bounce 3, every path
+  // ends at the bounce limit.
+  EXPECT_EQ(stats["paths_ended"]["max_bounces"], paths);
+}
+
+}  // namespace
+}  // namespace gibench
