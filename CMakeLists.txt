@@ -14,6 +14,11 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(GIBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GIBENCH_BUILD_BENCHMARKS "Build the Google Benchmark cases" ON)
 option(GIBENCH_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" ON)
+option(GIBENCH_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+if(GIBENCH_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # One INTERFACE target carries the warning flags; every gibench target links it.
 add_library(gibench_warnings INTERFACE)

@@ -1,10 +1,12 @@
-// Ray-rate and path-tracer benchmarks on cornell-box at 256×256 (docs/performance.md).
+// Ray-rate and path-tracer benchmarks at 256×256 on cornell-box (and torus-instances for
+// comparison); results and how to reproduce them: docs/performance.md.
 //
 //   CameraRays        bare Embree queries (rtcIntersect1) for jittered camera rays
 //   CameraSamples     full camera samples: ray, hit record, emission, film update
 //                     (the path tracer with max_bounces 0)
-//   DiffuseBounceRays bare Embree queries for cosine-distributed rays leaving first hits
-//   ShadowRays        bare rtcOccluded1 queries from first hits to points on the light
+//   DiffuseBounceRays bare Embree queries for the cosine-distributed bounce rays of
+//                     five-bounce diffuse paths
+//   ShadowRays        bare rtcOccluded1 queries from those paths' vertices to the light
 //   PathTracer        max_bounces 5, one sample per pixel per iteration
 //   PathTracerEfficiency  the path tracer's time against the bare Embree time for the same
 //                     number of camera, bounce and shadow rays, measured in the same run
@@ -12,6 +14,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -36,40 +39,49 @@ struct BenchScene {
   std::vector<Ray> camera_rays, bounce_rays, shadow_rays;
 };
 
-BenchScene& cornell() {
-  static BenchScene* bench = [] {
-    auto* b = new BenchScene;
-    b->scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/cornell-box.json");
-    b->scene.camera.width = kResolution;
-    b->scene.camera.height = kResolution;
-    b->view = std::make_unique<SceneView>(b->scene);
-    b->camera = std::make_unique<Camera>(b->scene.camera);
-    const LightSampler lights(*b->view);
-    // Ray buffers built once, outside any timed region.
-    for (int y = 0; y < kResolution; ++y) {
-      for (int x = 0; x < kResolution; ++x) {
-        Sampler sampler(1, static_cast<uint64_t>(y * kResolution + x), 0);
-        const vec2 jitter = sampler.next_2d();
-        const Ray ray = b->camera->generate_ray(static_cast<float>(x) + jitter.x,
-                                                static_cast<float>(y) + jitter.y);
-        b->camera_rays.push_back(ray);
-        SurfaceHit hit;
-        if (!b->view->intersect(ray, hit, true)) continue;
-        const vec3 wo = -ray.direction;
-        BsdfSample bounce;
-        const float u_lobe = sampler.next_1d();
-        if (bsdf_sample(hit, wo, u_lobe, sampler.next_2d(), bounce))
-          b->bounce_rays.push_back(b->view->spawn_ray(hit, bounce.wi));
-        LightSample light;
-        const float u_select = sampler.next_1d();
-        if (lights.sample(hit.position, u_select, sampler.next_2d(), light))
-          b->shadow_rays.push_back(
-              b->view->spawn_ray_to(hit, light.point, light.normal, light.point_error));
+// Scenes are loaded once per process and kept (benchmarks run many times).
+BenchScene& bench_scene(const std::string& name) {
+  static std::map<std::string, std::unique_ptr<BenchScene>> cache;
+  auto& slot = cache[name];
+  if (!slot)
+    slot = [&] {
+      auto b = std::make_unique<BenchScene>();
+      b->scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/" + name + ".json");
+      b->scene.camera.width = kResolution;
+      b->scene.camera.height = kResolution;
+      b->view = std::make_unique<SceneView>(b->scene);
+      b->camera = std::make_unique<Camera>(b->scene.camera);
+      const LightSampler lights(*b->view);
+      // Ray buffers built once, outside any timed region: camera rays, and the bounce and
+      // shadow rays of five-bounce diffuse paths from them — the same kinds of rays the path
+      // tracer casts at max_bounces 5 (roulette aside).
+      for (int y = 0; y < kResolution; ++y) {
+        for (int x = 0; x < kResolution; ++x) {
+          Sampler sampler(1, static_cast<uint64_t>(y * kResolution + x), 0);
+          const vec2 jitter = sampler.next_2d();
+          Ray ray = b->camera->generate_ray(static_cast<float>(x) + jitter.x,
+                                            static_cast<float>(y) + jitter.y);
+          b->camera_rays.push_back(ray);
+          for (int bounce = 0; bounce < 5; ++bounce) {
+            SurfaceHit hit;
+            if (!b->view->intersect(ray, hit, bounce == 0)) break;
+            const vec3 wo = -ray.direction;
+            LightSample light;
+            const float u_select = sampler.next_1d();
+            if (lights.sample(hit.position, u_select, sampler.next_2d(), light))
+              b->shadow_rays.push_back(
+                  b->view->spawn_ray_to(hit, light.point, light.normal, light.point_error));
+            BsdfSample scattered;
+            const float u_lobe = sampler.next_1d();
+            if (!bsdf_sample(hit, wo, u_lobe, sampler.next_2d(), scattered)) break;
+            ray = b->view->spawn_ray(hit, scattered.wi);
+            b->bounce_rays.push_back(ray);
+          }
+        }
       }
-    }
-    return b;
-  }();
-  return *bench;
+      return b;
+    }();
+  return *slot;
 }
 
 using Clock = std::chrono::steady_clock;
@@ -107,26 +119,32 @@ void report_rate(benchmark::State& state, size_t items_per_iteration, const char
       static_cast<double>(state.iterations() * items_per_iteration), benchmark::Counter::kIsRate);
 }
 
-void CameraRays(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void CameraRays(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   for (auto _ : state) state.SetIterationTime(trace_camera(b));
   report_rate(state, b.camera_rays.size(), "rays_per_s");
 }
-BENCHMARK(CameraRays)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(CameraRays, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
-void DiffuseBounceRays(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void DiffuseBounceRays(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   for (auto _ : state) state.SetIterationTime(trace_bounces(b));
   report_rate(state, b.bounce_rays.size(), "rays_per_s");
 }
-BENCHMARK(DiffuseBounceRays)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(DiffuseBounceRays, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
-void ShadowRays(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void ShadowRays(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   for (auto _ : state) state.SetIterationTime(trace_shadows(b));
   report_rate(state, b.shadow_rays.size(), "rays_per_s");
 }
-BENCHMARK(ShadowRays)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(ShadowRays, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 std::unique_ptr<PathTracer> make_path_tracer(const BenchScene& b, const std::string& bounces) {
   auto tracer = std::make_unique<PathTracer>();
@@ -136,8 +154,8 @@ std::unique_ptr<PathTracer> make_path_tracer(const BenchScene& b, const std::str
   return tracer;
 }
 
-void CameraSamples(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void CameraSamples(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   auto tracer = make_path_tracer(b, "0");
   Film film(kResolution, kResolution);
   for (auto _ : state) {
@@ -147,10 +165,12 @@ void CameraSamples(benchmark::State& state) {
   }
   report_rate(state, kResolution * kResolution, "samples_per_s");
 }
-BENCHMARK(CameraSamples)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(CameraSamples, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
-void PathTracerCornell(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void PathTracer(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   auto tracer = make_path_tracer(b, "5");
   Film film(kResolution, kResolution);
   for (auto _ : state) {
@@ -163,13 +183,15 @@ void PathTracerCornell(benchmark::State& state) {
   state.counters["rays_per_s"] =
       benchmark::Counter(stats["rays_cast"].get<double>(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(PathTracerCornell)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PathTracer, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 // Each iteration renders one sample per pixel and then times the bare Embree queries on
 // buffers of the three ray kinds; the bare time for the path tracer's ray counts is
 // n_camera / r_camera + n_bounce / r_bounce + n_shadow / r_shadow.
-void PathTracerEfficiency(benchmark::State& state) {
-  const BenchScene& b = cornell();
+void PathTracerEfficiency(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
   auto tracer = make_path_tracer(b, "5");
   Film film(kResolution, kResolution);
   double path_seconds = 0.0, bare_seconds = 0.0;
@@ -198,7 +220,17 @@ void PathTracerEfficiency(benchmark::State& state) {
   state.counters["path_rays_per_s"] =
       benchmark::Counter(tracer->stats()["rays_cast"].get<double>(), benchmark::Counter::kIsRate);
 }
-BENCHMARK(PathTracerEfficiency)->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PathTracerEfficiency, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+// A larger mesh (2 400 instanced triangles) for comparison: shading cost per ray stays, the
+// traversal cost grows.
+BENCHMARK_CAPTURE(DiffuseBounceRays, torus_instances, "torus-instances")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PathTracerEfficiency, torus_instances, "torus-instances")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace gibench

@@ -165,7 +165,9 @@ void SceneView::collect_emitters() {
       e.p2 = vec3(to_world * vec4(shape.mesh.positions[tri.z], 1.0f));
       e.radiance = shape.emission;
       e.two_sided = shape.two_sided_emission;
-      e.area = 0.5f * glm::length(glm::cross(e.p1 - e.p0, e.p2 - e.p0));
+      const vec3 cross = glm::cross(e.p1 - e.p0, e.p2 - e.p0);
+      e.area = 0.5f * glm::length(cross);
+      e.normal = cross / (2.0f * e.area);
       emitters_.push_back(e);
     }
   };

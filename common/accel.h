@@ -23,6 +23,7 @@ namespace gibench {
 struct Emitter {
   enum class Kind { Triangle, Sphere } kind = Kind::Triangle;
   vec3 p0{0.0f}, p1{0.0f}, p2{0.0f};  // triangle vertices (kind == Triangle)
+  vec3 normal{0.0f};                  // unit (p1 − p0) × (p2 − p0) (kind == Triangle)
   vec3 center{0.0f};                  // sphere (kind == Sphere)
   float radius = 0.0f;
   Color radiance{0.0f};

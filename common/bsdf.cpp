@@ -55,8 +55,10 @@ Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
 float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
   if (hit.material->kind != MaterialKind::Diffuse) return 0.0f;
   const SidedNormals n = normals_towards(hit, wo);
-  if (glm::dot(wi, n.geometric) <= 0.0f) return 0.0f;
-  return sampling::cosine_hemisphere_pdf(glm::dot(wi, n.shading));
+  const float cos_shading = glm::dot(wi, n.shading);
+  // Zero, not negative, where wi is above the surface but below the shading hemisphere.
+  if (glm::dot(wi, n.geometric) <= 0.0f || cos_shading <= 0.0f) return 0.0f;
+  return sampling::cosine_hemisphere_pdf(cos_shading);
 }
 
 bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out) {

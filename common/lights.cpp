@@ -113,7 +113,7 @@ bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample&
     const vec3 b = sampling::uniform_triangle_barycentrics(u);
     out.point = b.x * e.p0 + b.y * e.p1 + b.z * e.p2;
     out.point_error = barycentric_point_error(b, e.p0, e.p1, e.p2);
-    out.normal = glm::normalize(glm::cross(e.p1 - e.p0, e.p2 - e.p0));
+    out.normal = e.normal;
   } else {
     const vec3 to_center = e.center - from;
     const float distance2 = glm::dot(to_center, to_center);

@@ -6,6 +6,8 @@
 
 #include <glm/glm.hpp>
 
+#include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -27,13 +29,26 @@ inline constexpr float kInfinity = std::numeric_limits<float>::infinity();
 // Largest float below 1: what a [0,1) uniform variate can reach at most (1 - 2^-24).
 inline constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
+// std::max rather than std::fmax: fmax's NaN rules make it a library call on the hot path.
 inline float max_component(const vec3& v) {
-  return std::fmax(v.x, std::fmax(v.y, v.z));
+  return std::max(v.x, std::max(v.y, v.z));
 }
 
 // Rec. 709 / sRGB luminance of a linear RGB colour.
 inline float luminance(const Color& c) {
   return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+}
+
+// The next float above / below v (v finite), without the library call of std::nextafter.
+inline float next_float_up(float v) {
+  if (v == 0.0f) return 0x1p-149f;  // also for −0
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  return std::bit_cast<float>(v > 0.0f ? bits + 1 : bits - 1);
+}
+inline float next_float_down(float v) {
+  if (v == 0.0f) return -0x1p-149f;
+  const uint32_t bits = std::bit_cast<uint32_t>(v);
+  return std::bit_cast<float>(v > 0.0f ? bits - 1 : bits + 1);
 }
 
 inline bool is_black(const Color& c) {
@@ -45,7 +60,7 @@ inline bool is_finite(const vec3& v) {
 }
 
 inline float safe_sqrt(float x) {
-  return std::sqrt(std::fmax(0.0f, x));
+  return std::sqrt(std::max(0.0f, x));  // NaN → 0 as well
 }
 
 // Orthonormal frame around a unit normal n (local z). Duff et al., "Building an Orthonormal

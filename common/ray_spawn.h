@@ -59,9 +59,9 @@ inline vec3 offset_ray_origin(const vec3& p, const vec3& error, const vec3& n,
   vec3 origin = p + offset;
   for (int i = 0; i < 3; ++i) {
     if (offset[i] > 0.0f) {
-      origin[i] = std::nextafter(origin[i], kInfinity);
+      origin[i] = next_float_up(origin[i]);
     } else if (offset[i] < 0.0f) {
-      origin[i] = std::nextafter(origin[i], -kInfinity);
+      origin[i] = next_float_down(origin[i]);
     }
   }
   return origin;

@@ -20,3 +20,8 @@ gibench_add_test(test_bsdf test_bsdf.cpp)
 gibench_add_test(test_film test_film.cpp)
 gibench_add_test(test_path_tracer test_path_tracer.cpp)
 gibench_add_test(test_light_sampling test_light_sampling.cpp)
+
+# The command line, end to end.
+add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli PROPERTIES TIMEOUT 300)

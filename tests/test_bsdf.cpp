@@ -1,6 +1,7 @@
 // Optics closed forms (TESTING.md, "Optics") and the BSDF sampling weights.
 #include <gtest/gtest.h>
 
+#include "chi2.h"
 #include "common/bsdf.h"
 #include "common/rng.h"
 #include "scene_builders.h"
@@ -107,6 +108,32 @@ TEST(Bsdf, DiffuseWeightIsAlbedoAndPdfMatchesEvaluate) {
   EXPECT_LT(glm::dot(below.wi, n), 0.0f);
   // No transmission through a diffuse surface.
   EXPECT_EQ(bsdf_evaluate(hit, wo, -n), Color(0.0f));
+}
+
+TEST(BsdfChi2, DiffuseSamplingWithTiltedShadingNormal) {
+  // bsdf_sample's diffuse lobe: cosine-distributed about the shading normal, with the
+  // directions below the geometric surface rejected (they carry no energy).
+  Material m;
+  m.kind = MaterialKind::Diffuse;
+  m.albedo = Color(0.8f);
+  SurfaceHit hit = hit_with(m, vec3(0.0f, 0.0f, 1.0f));
+  hit.shading_normal = glm::normalize(vec3(0.4f, 0.0f, 1.0f));
+  const vec3 wo = glm::normalize(vec3(-0.2f, 0.3f, 1.0f));
+  auto sample = [&](vec2 u) -> std::optional<vec3> {
+    BsdfSample s;
+    if (!bsdf_sample(hit, wo, 0.5f, u, s)) return std::nullopt;
+    return s.wi;
+  };
+  auto pdf = [&](const vec3& wi) { return bsdf_pdf(hit, wo, wi); };
+  testing::DirectionChi2Options options;
+  options.pdf_is_full = false;
+  const auto result = testing::chi2_test_directions(sample, pdf, options);
+  EXPECT_TRUE(result.passes(0.01)) << result.summary();
+  // Mutation: the same samples judged against a pdf about the geometric normal fail.
+  SurfaceHit flat = hit;
+  flat.shading_normal = flat.geometric_normal;
+  auto wrong_pdf = [&](const vec3& wi) { return bsdf_pdf(flat, wo, wi); };
+  EXPECT_FALSE(testing::chi2_test_directions(sample, wrong_pdf, options).passes(0.01));
 }
 
 TEST(Bsdf, DielectricPicksLobesByFresnelAndConservesEnergy) {

@@ -145,7 +145,7 @@ Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) co
     // the expected contribution is unchanged. q follows the throughput, which stays near 1
     // after the division, so survival tracks the surfaces' albedo.
     if (russian_roulette_ && bounces + 1 >= rr_start_bounce_) {
-      const float q = std::fmin(1.0f, max_component(throughput));
+      const float q = std::min(1.0f, max_component(throughput));
       if (!(sampler.next_1d() < q)) {
         ++counters.ended_roulette;
         break;

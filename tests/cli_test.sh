@@ -1,0 +1,146 @@
+#!/usr/bin/env bash
+# Command-line tests of `gibench`: outputs and their records, exit codes and messages for bad
+# usage and input, and that a refused or failed run leaves no output files behind.
+# Usage: cli_test.sh PATH/TO/gibench SOURCE_DIR
+set -uo pipefail
+gibench=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+
+# Runs gibench, keeping stdout, stderr and the exit status.
+run() {
+  "$gibench" "$@" >"$work/stdout" 2>"$work/stderr"
+  status=$?
+}
+stderr_has() { grep -qF -- "$1" "$work/stderr"; }
+stdout_has() { grep -qF -- "$1" "$work/stdout"; }
+no_files() { [ -z "$(ls -A "$1" 2>/dev/null)" ]; }
+
+scenes=$source_dir/scenes
+
+# A successful render writes EXR, PNG and a JSON record with the provenance.
+run render --scene "$scenes/furnace.json" --algorithm path --spp 4 --resolution 16x8 \
+  --seed 3 --set max_bounces=3 --variance --output "$work/out/f.exr"
+check "render exits 0" [ "$status" -eq 0 ]
+check "render writes exr" [ -s "$work/out/f.exr" ]
+check "render writes png" [ -s "$work/out/f.png" ]
+check "render writes json" [ -s "$work/out/f.json" ]
+check "record holds settings, seed, samples, rays, version" python3 - "$work/out/f.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["algorithm"]["settings"]["max_bounces"] == 3, r["algorithm"]
+assert r["algorithm"]["settings"]["russian_roulette"] is True
+assert r["seed"] == 3 and r["passes"] == 4 and r["resolution"] == [16, 8]
+assert r["samples_total"] == 16 * 8 * 4
+assert r["stats"]["rays_cast"] > 0 and r["nonfinite_samples"] == 0 and r["status"] == "ok"
+assert r["provenance"]["code_version"] not in ("", None)
+assert r["time_seconds"]["render"] > 0
+assert "area_light" in r["scene"]["required_features"]
+PY
+check "no temporary files left" [ "$(ls -A "$work/out" | wc -l)" -eq 3 ]
+
+# A time budget renders at least one pass and records the time.
+run render --scene "$scenes/furnace.json" --algorithm path --time 0.2 --output "$work/t/t.exr"
+check "time budget exits 0" [ "$status" -eq 0 ]
+check "time budget records kind" grep -q '"time"' "$work/t/t.json"
+
+# --algorithm all renders every applicable algorithm.
+run render --scene "$scenes/furnace.json" --algorithm all --spp 1 --output "$work/all/f.exr"
+check "all exits 0" [ "$status" -eq 0 ]
+check "all writes per-algorithm files" [ -s "$work/all/f.path.exr" ]
+
+# Bad usage and input: exit 2, one clear message, nothing written.
+expect_input_error() {  # NAME MESSAGE ARGS...
+  local name=$1 message=$2
+  shift 2
+  rm -rf "$work/bad"
+  run "$@"
+  check "$name: exit 2" [ "$status" -eq 2 ]
+  check "$name: says '$message'" stderr_has "$message"
+  check "$name: writes nothing" no_files "$work/bad"
+}
+
+expect_input_error "unknown algorithm" "did you mean 'path'" \
+  render --scene "$scenes/furnace.json" --algorithm pth --spp 1 --output "$work/bad/x.exr"
+expect_input_error "unknown setting" "did you mean 'max_bounces'" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --set max_bounce=2 \
+  --output "$work/bad/x.exr"
+expect_input_error "setting out of range" "integer in [-1, 1000000]" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --set max_bounces=-2 \
+  --output "$work/bad/x.exr"
+expect_input_error "setting of wrong type" "expected true or false" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --set russian_roulette=maybe \
+  --output "$work/bad/x.exr"
+expect_input_error "resolution 0" "each side must be in [1, 16384]" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --resolution 0x10 \
+  --output "$work/bad/x.exr"
+expect_input_error "resolution too large" "each side must be in [1, 16384]" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --resolution 16385x10 \
+  --output "$work/bad/x.exr"
+expect_input_error "output not exr" "ending in .exr" \
+  render --scene "$scenes/furnace.json" --algorithm path --spp 1 --output "$work/bad/x.png"
+expect_input_error "no budget" "--spp N or --time SECONDS" \
+  render --scene "$scenes/furnace.json" --algorithm path --output "$work/bad/x.exr"
+expect_input_error "missing scene" "cannot" \
+  render --scene "$work/nope.json" --algorithm path --spp 1 --output "$work/bad/x.exr"
+
+printf '{\n  "format": 1,\n  "camera": {,\n}\n' >"$work/broken.json"
+expect_input_error "malformed JSON" "broken.json: 3:" \
+  render --scene "$work/broken.json" --algorithm path --spp 1 --output "$work/bad/x.exr"
+
+# An algorithm that cannot model the scene refuses, naming the missing feature.
+cat >"$work/caustic.json" <<'JSON'
+{
+  "format": 1,
+  "camera": {"position": [0, 1, -3], "look_at": [0, 0, 0], "fov_y": 40, "resolution": [8, 8]},
+  "materials": {"white": {"type": "diffuse", "albedo": [0.5, 0.5, 0.5]},
+                "glass": {"type": "dielectric", "ior": 1.5}},
+  "shapes": [
+    {"type": "quad", "material": "white", "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
+    {"type": "sphere", "material": "glass", "center": [0, 0.5, 0], "radius": 0.4}
+  ],
+  "lights": [{"type": "point", "position": [0, 3, 0], "intensity": [10, 10, 10]}]
+}
+JSON
+expect_input_error "not applicable" "lacks delta_light_caustics" \
+  render --scene "$work/caustic.json" --algorithm path --spp 1 --output "$work/bad/x.exr"
+run render --scene "$work/caustic.json" --algorithm all --spp 1 --output "$work/bad/x.exr"
+check "all on unmodelable scene: not applicable listed" stdout_has "path: not applicable"
+
+# Unknown option: CLI11 usage error, exit 2.
+run render --scene "$scenes/furnace.json" --algorithm path --spp 1 --output "$work/x.exr" --bogus
+check "unknown option exits 2" [ "$status" -eq 2 ]
+
+# Listings.
+run algorithms
+check "algorithms exits 0" [ "$status" -eq 0 ]
+check "algorithms lists path and its settings" stdout_has "max_bounces"
+run algorithms --json
+check "algorithms --json parses" python3 -c "import json,sys; d=json.load(open('$work/stdout')); assert d[0]['name']=='path'"
+run scenes "$scenes"
+check "scenes exits 0" [ "$status" -eq 0 ]
+check "scenes lists cornell-box" stdout_has "cornell-box"
+check "scenes names required features" stdout_has "requires: diffuse_material, area_light, triangle_mesh"
+cp "$work/caustic.json" "$work/broken.json" "$work/bad_scenes/" 2>/dev/null || {
+  mkdir -p "$work/bad_scenes" && cp "$work/caustic.json" "$work/broken.json" "$work/bad_scenes/"
+}
+run scenes "$work/bad_scenes"
+check "scenes with a broken file exits 2" [ "$status" -eq 2 ]
+check "scenes reports refusal" stdout_has "not path: lacks delta_light_caustics"
+
+echo "cli: $passed passed, $failed failed"
+[ "$failed" -eq 0 ]
