@@ -25,3 +25,4 @@ gibench_add_test(test_light_sampling test_light_sampling.cpp)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
+gibench_add_test(test_robustness test_robustness.cpp)
