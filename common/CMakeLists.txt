@@ -13,6 +13,7 @@ add_library(gibench_common STATIC
   obj_mesh.cpp
   sampling.cpp
   scene.cpp
+  scene_extent.cpp
   scene_loader.cpp
   settings.cpp
   sphere_geometry.cpp

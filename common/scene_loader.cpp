@@ -1,5 +1,7 @@
 #include "common/scene_loader.h"
 
+#include "common/scene_extent.h"
+
 #include <fmt/format.h>
 #include <glm/gtc/matrix_transform.hpp>
 
@@ -465,7 +467,9 @@ Scene load_scene(const std::filesystem::path& file) {
 
 Scene parse_scene(std::string_view json_text, const std::filesystem::path& file) {
   const nlohmann::json root = parse_json_text(json_text, file.string());
-  return SceneReader(file).read(root);
+  Scene scene = SceneReader(file).read(root);
+  check_scene_extent(scene, file.string());
+  return scene;
 }
 
 }  // namespace gibench

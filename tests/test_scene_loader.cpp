@@ -976,3 +976,49 @@ TEST(JsonReader, ParseJsonTextIsStandalone) {
 
 }  // namespace
 }  // namespace gibench
+
+// ---------------------------------------------------------------------------------------
+// Scene extent: Embree 3 reports false hits from about 1e11 from the origin.
+
+namespace gibench {
+namespace {
+
+TEST(SceneExtent, FarGeometryIsRefusedNamingTheShape) {
+  json j = base_scene();
+  j["shapes"].push_back(sphere_shape({2e10, 0, 0}, 1.0));
+  const InputError e = error_of(j);
+  EXPECT_EQ(e.where(), "shapes[1]");
+  EXPECT_CONTAINS(e.detail(), "2e+10");
+  EXPECT_CONTAINS(e.detail(), "Embree 3");
+}
+
+TEST(SceneExtent, FarInstanceIsRefusedNamingTheInstance) {
+  json j = base_scene();
+  j["prototypes"] = {{"ball", {{"shapes", json::array({sphere_shape({0, 0, 0}, 1.0)})}}}};
+  j["shapes"].push_back({{"type", "instance"},
+                         {"prototype", "ball"},
+                         {"transform", json::array({{{"translate", {0, 0, 3e10}}}})}});
+  const InputError e = error_of(j);
+  EXPECT_EQ(e.where(), "shapes[1]");
+  EXPECT_CONTAINS(e.detail(), "3e+10");
+}
+
+TEST(SceneExtent, FarCameraAndLightsAreRefused) {
+  json far_camera = base_scene();
+  far_camera["camera"]["position"] = {0, -5e10, 0};
+  EXPECT_EQ(error_of(far_camera).where(), "camera.position");
+  json far_light = base_scene();
+  far_light["lights"] =
+      json::array({{{"type", "point"}, {"position", {1e11, 0, 0}}, {"intensity", {1, 1, 1}}}});
+  EXPECT_EQ(error_of(far_light).where(), "lights");
+}
+
+TEST(SceneExtent, LargeButSafeScenesLoad) {
+  // The scale sweep renders the Cornell box scaled by 1e7: coordinates up to ~5.6e9.
+  json j = base_scene();
+  j["shapes"][0] = sphere_shape({5e9, 0, 5e9}, 1e8);
+  EXPECT_NO_THROW(parse(j));
+}
+
+}  // namespace
+}  // namespace gibench

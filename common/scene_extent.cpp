@@ -1,0 +1,78 @@
+#include "common/scene_extent.h"
+
+#include <fmt/format.h>
+
+#include <limits>
+
+#include "common/input_error.h"
+
+namespace gibench {
+
+namespace {
+
+struct Box {
+  vec3 lower{std::numeric_limits<float>::max()};
+  vec3 upper{-std::numeric_limits<float>::max()};
+  void add(const vec3& p) {
+    lower = glm::min(lower, p);
+    upper = glm::max(upper, p);
+  }
+  bool empty() const { return lower.x > upper.x; }
+};
+
+Box shape_bounds(const Shape& shape) {
+  Box box;
+  if (shape.kind == ShapeKind::Sphere) {
+    box.add(shape.sphere.center - vec3(shape.sphere.radius));
+    box.add(shape.sphere.center + vec3(shape.sphere.radius));
+  } else {
+    for (const vec3& p : shape.mesh.positions) box.add(p);
+  }
+  return box;
+}
+
+// The largest |coordinate| of the box's corners after `to_world` (affine).
+float farthest_coordinate(const Box& box, const mat4& to_world) {
+  float farthest = 0.0f;
+  for (int corner = 0; corner < 8; ++corner) {
+    const vec3 p((corner & 1) ? box.upper.x : box.lower.x, (corner & 2) ? box.upper.y : box.lower.y,
+                 (corner & 4) ? box.upper.z : box.lower.z);
+    farthest = std::max(farthest, max_component(glm::abs(vec3(to_world * vec4(p, 1.0f)))));
+  }
+  return farthest;
+}
+
+void refuse_if_far(float coordinate, const std::string& file, const std::string& where,
+                   const std::string& what) {
+  if (!(coordinate <= kMaxSceneCoordinate))
+    throw InputError(file, where,
+                     fmt::format("{} reaches {:.3g} from the origin; gibench refuses coordinates "
+                                 "beyond {:.0e} because Embree 3 reports false hits from about "
+                                 "1e11 on: move the scene towards the origin",
+                                 what, coordinate, kMaxSceneCoordinate));
+}
+
+}  // namespace
+
+void check_scene_extent(const Scene& scene, const std::string& file) {
+  refuse_if_far(max_component(glm::abs(scene.camera.position)), file, "camera.position",
+                "the camera");
+  for (const Shape& shape : scene.shapes) {
+    const Box box = shape_bounds(shape);
+    if (!box.empty())
+      refuse_if_far(farthest_coordinate(box, mat4(1.0f)), file, shape.json_path, "this shape");
+  }
+  for (const Instance& instance : scene.instances) {
+    for (const Shape& shape : scene.prototypes[instance.prototype].shapes) {
+      const Box box = shape_bounds(shape);
+      if (!box.empty())
+        refuse_if_far(farthest_coordinate(box, instance.object_to_world), file, instance.json_path,
+                      "the placed " + shape.json_path);
+    }
+  }
+  for (size_t i = 0; i < scene.point_lights.size(); ++i)
+    refuse_if_far(max_component(glm::abs(scene.point_lights[i].position)), file, "lights",
+                  "point light " + std::to_string(i + 1));
+}
+
+}  // namespace gibench
