@@ -1,9 +1,18 @@
 #!/usr/bin/env bash
-# Sets up, builds, checks formatting, and runs every test (ctest: unit, analytic and
-# statistical tests, plus the command-line tests).
+# Sets up, builds, checks formatting, and runs every test: the ctest suite (unit, analytic
+# and statistical tests, the command-line tests) in the Release build, then the same suite
+# built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize").
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 bash scripts/check-format.sh
-cd build
-ctest --output-on-failure --timeout 900 -j "$(nproc)"
+
+echo "== tests (Release)"
+(cd build && ctest --output-on-failure --timeout 900 -j "$(nproc)")
+
+echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
+cmake --preset sanitize
+cmake --build build-sanitize --parallel "$(nproc)"
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
+export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)")
