@@ -9,6 +9,7 @@ add_library(gibench_common STATIC
   image_io.cpp
   json_reader.cpp
   lights.cpp
+  metrics.cpp
   nearest_name.cpp
   obj_mesh.cpp
   sampling.cpp

@@ -26,3 +26,4 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 gibench_add_test(test_robustness test_robustness.cpp)
+gibench_add_test(test_metrics test_metrics.cpp)
