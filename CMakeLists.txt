@@ -39,6 +39,7 @@ find_package(CLI11 REQUIRED)
 # OpenImageIO's CMake config is broken on Debian 12 (it names /usr/include/opencv4); use its
 # pkg-config file instead (see ENVIRONMENT.md).
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 
 # The code version (git describe, "-dirty" when the tree has changes) is regenerated on every
 # build so results never carry a stale version.

@@ -4,6 +4,7 @@ add_library(gibench_common STATIC
   accel.cpp
   bsdf.cpp
   camera.cpp
+  content_hash.cpp
   features.cpp
   film.cpp
   image_io.cpp
@@ -24,5 +25,5 @@ add_library(gibench_common STATIC
 target_include_directories(gibench_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 add_dependencies(gibench_common gibench_version_header)
 target_link_libraries(gibench_common
-  PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json glm::glm fmt::fmt
+  PUBLIC embree TBB::tbb nlohmann_json::nlohmann_json glm::glm fmt::fmt PkgConfig::XXHASH
   PRIVATE gibench_warnings PkgConfig::OIIO tinyobjloader::tinyobjloader)

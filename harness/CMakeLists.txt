@@ -1,13 +1,13 @@
 # The gibench command-line tool.
-pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
-
 add_library(gibench_harness STATIC
   render_job.cpp
   render_command.cpp
   listing_commands.cpp
+  reference_command.cpp
+  reference_store.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
-                      PRIVATE gibench_warnings PkgConfig::XXHASH)
+                      PRIVATE gibench_warnings)
 
 add_executable(gibench main.cpp)
 target_link_libraries(gibench PRIVATE gibench_harness gibench_warnings)

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "harness/reference_store.h"
 #include "harness/render_job.h"
 
 namespace gibench {
@@ -19,6 +20,12 @@ struct RenderOutputOptions {
 // `gibench render`; with algorithm "all", every algorithm that can model the scene renders
 // it to FILE.<algorithm>.exr and those that cannot are listed with their missing features.
 int render_command(const RenderRequest& request, const RenderOutputOptions& output);
+
+// `gibench reference`: reuse or build the scene's reference in the store, or import an
+// external EXR.
+int reference_command(const ReferenceRequest& request,
+                      const std::optional<std::filesystem::path>& store_option,
+                      const std::optional<std::filesystem::path>& external);
 
 // `gibench algorithms [--json]`
 int algorithms_command(bool as_json);

@@ -49,6 +49,28 @@ int main(int argc, char** argv) {
   render->add_option("--exposure", output.exposure, "PNG preview exposure in stops")
       ->check(CLI::Range(-64.0, 64.0));
 
+  // reference
+  ReferenceRequest reference_request;
+  std::string reference_resolution;
+  std::vector<std::string> reference_set_values;
+  std::string store_text, external_text;
+  CLI::App* reference = app.add_subcommand(
+      "reference", "Build (or reuse) a scene's high-sample reference in the reference store");
+  reference->add_option("--scene", reference_request.scene_file, "Scene file (JSON)")->required();
+  reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
+      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
+  reference->add_option("--resolution", reference_resolution, "WIDTHxHEIGHT");
+  reference->add_option("--seed", reference_request.seed, "Random seed");
+  reference->add_option("--threads", reference_request.threads, "Worker threads (0: all)")
+      ->check(CLI::Range(0, 4096));
+  reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value");
+  reference->add_option("--store", store_text,
+                        "Store folder (default $GIBENCH_STORE, else $XDG_CACHE_HOME/gibench, "
+                        "else ~/.cache/gibench)");
+  reference->add_flag("--force", reference_request.force_rebuild, "Rebuild even if stored");
+  reference->add_option("--external", external_text,
+                        "Import this EXR (from another renderer) as the reference");
+
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
   algorithms->add_flag("--json", as_json, "Print JSON");
@@ -76,6 +98,16 @@ int main(int argc, char** argv) {
       if (!resolution.empty()) request.resolution = parse_resolution(resolution);
       for (const std::string& kv : set_values) add_key_value(request.settings, kv);
       return render_command(request, output);
+    }
+    if (*reference) {
+      if (!reference_resolution.empty())
+        reference_request.resolution = parse_resolution(reference_resolution);
+      for (const std::string& kv : reference_set_values)
+        add_key_value(reference_request.settings, kv);
+      std::optional<std::filesystem::path> store, external;
+      if (!store_text.empty()) store = store_text;
+      if (!external_text.empty()) external = external_text;
+      return reference_command(reference_request, store, external);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

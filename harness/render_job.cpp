@@ -3,7 +3,6 @@
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
-#include <xxhash.h>
 
 #include <chrono>
 #include <ctime>
@@ -12,6 +11,7 @@
 
 #include "algorithms/registry.h"
 #include "common/accel.h"
+#include "common/content_hash.h"
 #include "common/input_error.h"
 #include "common/scene_loader.h"
 #include "gibench_version.h"
@@ -47,17 +47,6 @@ std::string utc_now() {
   char buffer[32];
   std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buffer;
-}
-
-std::string file_hash(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream content;
-  content << in.rdbuf();
-  const std::string bytes = content.str();
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx",
-                static_cast<unsigned long long>(XXH3_64bits(bytes.data(), bytes.size())));
-  return hex;
 }
 
 }  // namespace
@@ -130,7 +119,8 @@ RenderOutcome run_render(const RenderRequest& request) {
   record["provenance"] = provenance_context();
   record["scene"] = {
       {"file", request.scene_file.string()},
-      {"file_hash_xxh3", file_hash(request.scene_file)},
+      {"file_hash_xxh3", hash_file(request.scene_file)},
+      {"content_hash_xxh3", scene_content_hash(scene)},
       {"name", scene.metadata.name},
       {"required_features", required.names()},
       {"zero_area_triangles_skipped", scene.load_report.zero_area_triangles_skipped}};

@@ -27,3 +27,5 @@ add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
 gibench_add_test(test_robustness test_robustness.cpp)
 gibench_add_test(test_metrics test_metrics.cpp)
+gibench_add_test(test_reference_store test_reference_store.cpp)
+target_link_libraries(test_reference_store PRIVATE gibench_harness)

@@ -125,6 +125,24 @@ check "all on unmodelable scene: not applicable listed" stdout_has "path: not ap
 run render --scene "$scenes/furnace.json" --algorithm path --spp 1 --output "$work/x.exr" --bogus
 check "unknown option exits 2" [ "$status" -eq 2 ]
 
+# References: built once into the store, then reused; refused when they cannot be right.
+run reference --scene "$scenes/furnace.json" --spp 8 --resolution 8x8 --store "$work/store"
+check "reference exits 0" [ "$status" -eq 0 ]
+check "reference is built" stdout_has "reference built"
+run reference --scene "$scenes/furnace.json" --spp 8 --resolution 8x8 --store "$work/store"
+check "reference is reused" stdout_has "reference reused"
+GIBENCH_STORE="$work/env-store" "$gibench" reference --scene "$scenes/furnace.json" --spp 4 \
+  --resolution 4x4 >/dev/null 2>&1
+check "GIBENCH_STORE is honoured" [ -d "$work/env-store/references" ]
+rm -rf "$work/bad"
+run reference --scene "$work/caustic.json" --spp 1 --store "$work/bad"
+check "unsampleable reference exits 2" [ "$status" -eq 2 ]
+check "unsampleable reference says why" stderr_has "cannot sample this scene's light paths"
+check "unsampleable reference writes nothing" no_files "$work/bad"
+run reference --scene "$scenes/furnace.json" --external "$work/out/f.exr" --store "$work/store"
+check "external reference of the wrong size exits 2" [ "$status" -eq 2 ]
+check "external reference names the sizes" stderr_has "16x8"
+
 # Listings.
 run algorithms
 check "algorithms exits 0" [ "$status" -eq 0 ]
