@@ -61,6 +61,10 @@ void write_float_image(const fs::path& file, int width, int height,
 
 }  // namespace
 
+std::string image_library_version() {
+  return OIIO_VERSION_STRING;
+}
+
 float linear_to_srgb(float linear) {
   if (!(linear > 0.0f)) return 0.0f;
   if (linear >= 1.0f) return 1.0f;

@@ -28,6 +28,9 @@ struct FloatImage {
 };
 FloatImage read_image(const std::filesystem::path& file);
 
+// OpenImageIO's version, for the machine context of results.
+std::string image_library_version();
+
 // The sRGB transfer function (IEC 61966-2-1) for one linear value in [0, 1].
 float linear_to_srgb(float linear);
 

@@ -3,6 +3,10 @@ add_library(gibench_harness STATIC
   render_job.cpp
   render_command.cpp
   listing_commands.cpp
+  matrix_command.cpp
+  matrix_config.cpp
+  matrix_derived.cpp
+  matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp
 )
@@ -11,6 +15,7 @@ target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
 
 add_executable(gibench main.cpp)
 target_link_libraries(gibench PRIVATE gibench_harness gibench_warnings)
-target_compile_definitions(gibench PRIVATE GIBENCH_DEFAULT_SCENES_DIR="scenes")
+target_compile_definitions(gibench PRIVATE GIBENCH_DEFAULT_SCENES_DIR="scenes"
+                           GIBENCH_SOURCE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
 # The binary lands at the top of the build tree: build/gibench.
 set_target_properties(gibench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 
@@ -26,6 +27,15 @@ int render_command(const RenderRequest& request, const RenderOutputOptions& outp
 int reference_command(const ReferenceRequest& request,
                       const std::optional<std::filesystem::path>& store_option,
                       const std::optional<std::filesystem::path>& external);
+
+// `gibench matrix`: the benchmark matrix from a configuration file or the embedded default.
+// Exit code 1 when any cell failed.
+int matrix_command(const std::optional<std::filesystem::path>& config_file,
+                   const std::filesystem::path& scenes_folder, const MatrixOptions& options);
+
+// `gibench merge`: shard outputs into one.
+int merge_command(const std::vector<std::filesystem::path>& shards,
+                  const std::filesystem::path& out);
 
 // `gibench algorithms [--json]`
 int algorithms_command(bool as_json);

@@ -8,6 +8,9 @@
 #include "common/settings.h"
 #include "harness/commands.h"
 
+#ifndef GIBENCH_SOURCE_SCENES_DIR
+#define GIBENCH_SOURCE_SCENES_DIR "scenes"
+#endif
 #ifndef GIBENCH_DEFAULT_SCENES_DIR
 #define GIBENCH_DEFAULT_SCENES_DIR "scenes"
 #endif
@@ -71,6 +74,25 @@ int main(int argc, char** argv) {
   reference->add_option("--external", external_text,
                         "Import this EXR (from another renderer) as the reference");
 
+  // matrix and merge
+  std::string matrix_config_text, matrix_out = "out/matrix", shard_text, matrix_store_text;
+  MatrixOptions matrix_options;
+  CLI::App* matrix = app.add_subcommand(
+      "matrix", "Run the benchmark matrix (scenes x algorithms x budgets x seeds)");
+  matrix->add_option("--config", matrix_config_text,
+                     "Matrix configuration (JSON); default: the embedded default matrix");
+  matrix->add_option("--out", matrix_out, "Output folder (default out/matrix)");
+  matrix->add_flag("--resume", matrix_options.resume, "Finish an interrupted run in --out");
+  matrix->add_option("--shard", shard_text, "Run only slice I of N (I/N)");
+  matrix->add_option("--threads", matrix_options.threads, "Worker threads (0: all)")
+      ->check(CLI::Range(0, 4096));
+  matrix->add_option("--store", matrix_store_text, "Reference store folder");
+  std::vector<std::string> merge_inputs;
+  std::string merge_out;
+  CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
+  merge->add_option("shards", merge_inputs, "Shard output folders")->required();
+  merge->add_option("--out", merge_out, "Merged output folder")->required();
+
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
   algorithms->add_flag("--json", as_json, "Print JSON");
@@ -108,6 +130,23 @@ int main(int argc, char** argv) {
       if (!store_text.empty()) store = store_text;
       if (!external_text.empty()) external = external_text;
       return reference_command(reference_request, store, external);
+    }
+    if (*matrix) {
+      matrix_options.out = matrix_out;
+      std::optional<std::filesystem::path> store, config;
+      if (!matrix_store_text.empty()) store = matrix_store_text;
+      if (!matrix_config_text.empty()) config = matrix_config_text;
+      matrix_options.store = reference_store_folder(store);
+      if (!shard_text.empty()) {
+        const auto [index, count] = parse_shard(shard_text);
+        matrix_options.shard_index = index;
+        matrix_options.shard_count = count;
+      }
+      return matrix_command(config, GIBENCH_SOURCE_SCENES_DIR, matrix_options);
+    }
+    if (*merge) {
+      std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
+      return merge_command(shards, merge_out);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

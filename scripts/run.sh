@@ -1,11 +1,19 @@
 #!/usr/bin/env bash
-# The main job on its embedded default: set up, build, then render the default scene
-# (scenes/cornell-box.json) with every algorithm that can model it, writing EXR + PNG + JSON
-# per algorithm into out/default/. Extra arguments go to `gibench render`
-# (for example --spp 256 or --resolution 512x512).
+# The main job on its embedded default: set up, build, then run the default benchmark matrix
+# (the shipped scenes × every algorithm × four sample budgets × two seeds, against
+# high-sample references built on first use) into out/matrix/. Extra arguments go to
+# `gibench matrix` (for example --config FILE, --out DIR or --resume).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
-./build/gibench render --scene scenes/cornell-box.json --algorithm all --spp 64 \
-  --output out/default/cornell-box.exr "$@"
-echo "Images: out/default/"
+if [[ " $* " == *" --out "* ]]; then
+  ./build/gibench matrix "$@"
+  exit
+fi
+out=out/matrix
+# A finished earlier run is kept: a new run goes to a fresh folder unless resuming.
+if [ -e "$out/matrix-config.json" ] && [[ " $* " != *" --resume "* ]]; then
+  out="out/matrix-$(date +%Y%m%d-%H%M%S)"
+fi
+./build/gibench matrix --out "$out" "$@"
+echo "Results: $out/results.json (images under $out/cells/)"

@@ -4,7 +4,7 @@
 # Usage: cli_test.sh PATH/TO/gibench SOURCE_DIR
 set -uo pipefail
 gibench=$1
-source_dir=$2
+source_dir=$(cd "$2" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 passed=0
@@ -142,6 +142,45 @@ check "unsampleable reference writes nothing" no_files "$work/bad"
 run reference --scene "$scenes/furnace.json" --external "$work/out/f.exr" --store "$work/store"
 check "external reference of the wrong size exits 2" [ "$status" -eq 2 ]
 check "external reference names the sizes" stderr_has "16x8"
+
+# The matrix: killed with SIGKILL mid-run, then resumed, it gives the same cells as an
+# uninterrupted run and computes none twice.
+cat >"$work/matrix.json" <<JSON
+{"format": 1, "name": "kill-test", "scenes": ["$scenes/furnace.json", "$scenes/cornell-box.json"],
+ "resolution": [16, 16], "algorithms": [{"name": "path"}],
+ "budgets": [{"samples": 8}, {"samples": 32}], "seeds": [1, 2, 3], "reference": {"samples": 64}}
+JSON
+run matrix --config "$work/matrix.json" --out "$work/whole" --store "$work/mstore"
+[ "$status" -eq 0 ] || { echo "matrix failed:"; tail -5 "$work/stderr"; cat "$work/stdout"; }
+check "matrix exits 0" [ "$status" -eq 0 ]
+check "matrix writes results.json" [ -s "$work/whole/results.json" ]
+"$gibench" matrix --config "$work/matrix.json" --out "$work/killed" --store "$work/mstore" \
+  >/dev/null 2>"$work/killed.log" &
+matrix_pid=$!
+for _ in $(seq 1 200); do
+  [ "$(find "$work/killed/cells" -name cell.json 2>/dev/null | wc -l)" -ge 2 ] && break
+  sleep 0.05
+done
+kill -9 "$matrix_pid" 2>/dev/null
+wait "$matrix_pid" 2>/dev/null
+finished_before=$(find "$work/killed/cells" -name cell.json | wc -l)
+check "killed run left valid results.json" python3 -c "import json; json.load(open('$work/killed/results.json'))"
+run matrix --config "$work/matrix.json" --out "$work/killed" --store "$work/mstore"
+check "rerun without --resume is refused" [ "$status" -eq 2 ]
+run matrix --config "$work/matrix.json" --out "$work/killed" --store "$work/mstore" --resume
+check "resume exits 0" [ "$status" -eq 0 ]
+recomputed=$(grep -c '^\[' "$work/stderr" || true)
+check "resume computes only the missing cells" [ "$recomputed" -eq $((12 - finished_before)) ]
+check "resumed cells equal the uninterrupted run" python3 - "$work/whole/results.json" "$work/killed/results.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert b["complete"] and len(a["cells"]) == len(b["cells"]) == 12
+for x, y in zip(a["cells"], b["cells"]):
+    assert x["id"] == y["id"] and x["final_metrics"] == y["final_metrics"], (x["id"], y["id"])
+PY
+run matrix --config "$work/matrix.json" --out "$work/x" --shard 2/2
+check "bad shard exits 2" [ "$status" -eq 2 ]
+check "bad shard says what is expected" stderr_has "expected I/N"
 
 # Listings.
 run algorithms

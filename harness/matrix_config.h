@@ -1,0 +1,60 @@
+// The benchmark matrix configuration: scenes × algorithm variants × budgets × seeds
+// (docs/results-schema.md documents it together with the results it produces).
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace gibench {
+
+struct AlgorithmVariant {
+  std::string algorithm;  // registry name
+  std::string label;      // unique in the matrix; the algorithm name by default
+  nlohmann::json settings = nlohmann::json::object();  // as given (validated)
+};
+
+struct Budget {
+  enum class Kind { Samples, Seconds } kind = Kind::Samples;
+  uint64_t samples = 0;
+  double seconds = 0.0;
+  std::string label() const;  // "64spp", "0.5s"
+  nlohmann::json to_json() const;
+};
+
+struct MatrixConfig {
+  std::string name = "matrix";
+  std::vector<std::filesystem::path> scenes;  // resolved paths
+  std::optional<std::pair<int, int>> resolution;
+  std::vector<AlgorithmVariant> variants;
+  std::vector<Budget> budgets;
+  std::vector<uint64_t> seeds;
+  uint64_t reference_samples = 1024;
+  uint64_t reference_seed = 0;
+  double target_rel_mse = 1e-2;  // for "time to target error"
+  nlohmann::json source;         // the configuration as read, with scenes resolved
+};
+
+// Parses and validates a configuration (InputError naming the file and JSON path): unknown
+// algorithms, settings and keys, bad ranges, duplicate labels. Scene paths are relative to
+// `base_folder`. Scene files themselves are read when their cells run, so a broken scene
+// fails its cells rather than the whole matrix.
+MatrixConfig parse_matrix_config(const nlohmann::json& json, const std::string& file,
+                                 const std::filesystem::path& base_folder);
+MatrixConfig load_matrix_config(const std::filesystem::path& file);
+
+// The embedded default (the README's main job), its scenes in `scenes_folder`.
+MatrixConfig default_matrix_config(const std::filesystem::path& scenes_folder);
+
+// One cell of the matrix, in the deterministic order scene → variant → budget → seed.
+struct CellSpec {
+  size_t index = 0;
+  size_t scene = 0, variant = 0, budget = 0;
+  uint64_t seed = 0;
+  std::string id;  // "<scene stem>__<label>__<budget>__seed<k>", safe as a folder name
+};
+std::vector<CellSpec> enumerate_cells(const MatrixConfig& config);
+
+}  // namespace gibench

@@ -1,0 +1,25 @@
+// What a matrix run concludes per scene, computed from its finished cells:
+//   equal-sample and equal-time rankings (mean final relMSE over seeds, best first),
+//   time to reach the target relMSE (log-log interpolation between checkpoints),
+//   the convergence slope of log relMSE against log render time, fitted per seed by least
+//   squares over the checkpoints of the variant's largest budget, with its mean and a 95%
+//   Student-t confidence interval over seeds.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <vector>
+
+#include "harness/matrix_config.h"
+
+namespace gibench {
+
+nlohmann::json derive_matrix_conclusions(const MatrixConfig& config,
+                                         const std::vector<nlohmann::json>& cells);
+
+// Least-squares slope of y against x (at least two distinct x); NaN otherwise.
+double least_squares_slope(const std::vector<double>& x, const std::vector<double>& y);
+
+// Two-sided Student-t critical value t_{1−α/2, dof} (bisection on the p-value).
+double student_t_critical(double alpha, double degrees_of_freedom);
+
+}  // namespace gibench

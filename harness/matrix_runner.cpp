@@ -1,0 +1,388 @@
+#include "harness/matrix_runner.h"
+
+#include <embree3/rtcore_config.h>
+#include <fmt/format.h>
+#include <sys/resource.h>
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#include <tbb/version.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "algorithms/registry.h"
+#include "common/accel.h"
+#include "common/image_io.h"
+#include "common/input_error.h"
+#include "common/metrics.h"
+#include "harness/matrix_derived.h"
+#include "harness/reference_store.h"
+#include "harness/render_job.h"
+
+namespace gibench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+constexpr int kResultsSchemaVersion = 1;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+uint64_t peak_rss_bytes() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<uint64_t>(usage.ru_maxrss) * 1024u;  // Linux reports KiB
+}
+
+json metrics_json(const ImageMetrics& m) {
+  return {{"mse", m.mse},
+          {"rmse", m.rmse},
+          {"rel_mse", m.rel_mse},
+          {"mape", m.mape},
+          {"smape", m.smape},
+          {"max_abs", m.max_abs},
+          {"rel_mse_trimmed", m.rel_mse_trimmed},
+          {"ssim", m.ssim}};
+}
+
+json machine_context() {
+  json context = provenance_context();
+  context["compiler"] = "g++ " __VERSION__;
+  context["libraries"] = {{"embree", RTC_VERSION_STRING},
+                          {"tbb", TBB_VERSION_STRING},
+                          {"openimageio", image_library_version()}};
+  return context;
+}
+
+std::optional<json> read_json_file(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  try {
+    return json::parse(in);
+  } catch (const std::exception&) {
+    return std::nullopt;  // a torn or corrupt file counts as absent
+  }
+}
+
+// Everything a scene's cells share: loaded once per run.
+struct SceneContext {
+  std::optional<Scene> scene;
+  std::unique_ptr<SceneView> view;
+  std::string load_error;
+  bool reference_tried = false;
+  std::optional<Reference> reference;
+  std::string reference_error;
+};
+
+class MatrixRun {
+ public:
+  MatrixRun(const MatrixConfig& config, const MatrixOptions& options)
+      : config_(config), options_(options) {}
+
+  SceneContext& scene(size_t index) {
+    auto& slot = scenes_[index];
+    if (!slot) {
+      slot = std::make_unique<SceneContext>();
+      try {
+        slot->scene = load_scene_for_render(config_.scenes[index], config_.resolution);
+        slot->view = std::make_unique<SceneView>(*slot->scene);
+      } catch (const std::exception& e) {
+        slot->load_error = e.what();
+      }
+    }
+    return *slot;
+  }
+
+  const Reference* reference(size_t index) {
+    SceneContext& context = scene(index);
+    if (!context.reference_tried) {
+      context.reference_tried = true;
+      ReferenceRequest request;
+      request.scene_file = config_.scenes[index];
+      request.samples_per_pixel = config_.reference_samples;
+      request.resolution = config_.resolution;
+      request.seed = config_.reference_seed;
+      request.threads = options_.threads;
+      try {
+        std::fprintf(stderr, "reference for %s ...\n", config_.scenes[index].string().c_str());
+        context.reference = obtain_reference(request, options_.store);
+      } catch (const std::exception& e) {
+        context.reference_error = e.what();
+      }
+    }
+    return context.reference ? &*context.reference : nullptr;
+  }
+
+  json run_cell(const CellSpec& cell) {
+    const AlgorithmVariant& variant = config_.variants[cell.variant];
+    const Budget& budget = config_.budgets[cell.budget];
+    json out = {{"id", cell.id},
+                {"index", cell.index},
+                {"scene", config_.scenes[cell.scene].string()},
+                {"scene_index", cell.scene},
+                {"algorithm", variant.algorithm},
+                {"label", variant.label},
+                {"budget", budget.to_json()},
+                {"budget_label", budget.label()},
+                {"budget_index", cell.budget},
+                {"seed", cell.seed}};
+    auto fail = [&](const std::string& reason) {
+      out["status"] = "failed";
+      out["reason"] = reason;
+      return out;
+    };
+
+    SceneContext& context = scene(cell.scene);
+    if (!context.scene) return fail("cannot load the scene: " + context.load_error);
+    const AlgorithmEntry& entry = find_algorithm(variant.algorithm);
+    const AlgorithmInfo info = entry.info();
+    const FeatureSet missing = required_features(*context.scene).missing_from(info.supported);
+    if (!missing.empty()) {
+      out["status"] = "not_applicable";
+      out["missing_features"] = missing.names();
+      out["reason"] = "'" + info.name + "' cannot model " + join_feature_names(missing);
+      return out;
+    }
+    const Reference* reference = this->reference(cell.scene);
+    if (!reference) return fail("no reference: " + context.reference_error);
+
+    try {
+      const Settings settings =
+          Settings::resolve_json(info.settings, variant.settings, info.name, "matrix", "settings");
+      out["settings"] = settings.to_json();
+      const int threads =
+          options_.threads > 0 ? options_.threads : tbb::info::default_concurrency();
+      tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
+                                      static_cast<size_t>(threads));
+      out["threads"] = threads;
+
+      std::unique_ptr<Algorithm> algorithm = entry.create();
+      const auto prepare_start = Clock::now();
+      algorithm->prepare(*context.view, settings, cell.seed);
+      const double prepare_seconds = seconds_since(prepare_start);
+
+      Film film(context.scene->camera.width, context.scene->camera.height);
+      json checkpoints = json::array();
+      double render_seconds = 0.0, harness_seconds = 0.0;
+      uint64_t passes = 0, next_checkpoint = 1;
+      const double noise_floor =
+          std::pow(reference->provenance.value("noise_mean_relative_standard_error", 0.0), 2.0);
+      auto checkpoint = [&] {
+        const auto start = Clock::now();
+        const ImageMetrics m = compute_metrics(mean_image(film), reference->mean);
+        checkpoints.push_back(
+            {{"passes", passes},
+             {"render_seconds", render_seconds},
+             {"total_seconds", prepare_seconds + render_seconds},
+             {"metrics", metrics_json(m)},
+             {"below_reference_noise_floor", m.rel_mse < noise_floor},
+             {"nonfinite_samples", film.total_nonfinite_samples()},
+             {"rays_cast", algorithm->stats().value("rays_cast", json(nullptr))}});
+        harness_seconds += seconds_since(start);
+      };
+      // Passes grow geometrically (×2) between checkpoints; a sample budget ends exactly on
+      // its count, a time budget when the algorithm's own time reaches it.
+      while (true) {
+        uint64_t step = next_checkpoint - passes;
+        if (budget.kind == Budget::Kind::Samples) step = std::min(step, budget.samples - passes);
+        const auto start = Clock::now();
+        algorithm->advance(film, static_cast<int>(step));
+        render_seconds += seconds_since(start);
+        passes += step;
+        checkpoint();
+        next_checkpoint = 2 * passes;
+        if (budget.kind == Budget::Kind::Samples ? passes >= budget.samples
+                                                 : render_seconds >= budget.seconds)
+          break;
+      }
+
+      const uint64_t nonfinite = film.total_nonfinite_samples();
+      out["prepare_seconds"] = prepare_seconds;
+      out["render_seconds"] = render_seconds;
+      out["harness_seconds"] = harness_seconds;
+      out["passes"] = passes;
+      out["pass_unit"] = info.pass_unit;
+      out["stats"] = algorithm->stats();
+      out["process_peak_rss_bytes"] = peak_rss_bytes();
+      out["nonfinite_samples"] = nonfinite;
+      out["checkpoints"] = checkpoints;
+      out["final_metrics"] = checkpoints.back()["metrics"];
+      out["reference"] = {
+          {"folder", reference->folder.string()},
+          {"key", reference->provenance.value("key", "")},
+          {"algorithm", reference->provenance["algorithm"].value("name", "")},
+          {"samples_per_pixel", reference->provenance.value("passes", json(nullptr))},
+          {"noise_mean_relative_standard_error",
+           reference->provenance.value("noise_mean_relative_standard_error", json(nullptr))},
+          {"noise_floor_rel_mse", noise_floor}};
+
+      const fs::path folder = options_.out / "cells" / cell.id;
+      write_exr(folder / "image.exr", film);
+      write_png(folder / "image.png", film);
+      out["images"] = {{"exr", "cells/" + cell.id + "/image.exr"},
+                       {"png", "cells/" + cell.id + "/image.png"}};
+      if (nonfinite > 0) return fail(fmt::format("{} NaN/Inf samples", nonfinite));
+      out["status"] = "ok";
+      return out;
+    } catch (const std::exception& e) {
+      return fail(e.what());
+    }
+  }
+
+ private:
+  const MatrixConfig& config_;
+  const MatrixOptions& options_;
+  std::map<size_t, std::unique_ptr<SceneContext>> scenes_;
+};
+
+fs::path cell_file(const fs::path& out, const CellSpec& cell) {
+  return out / "cells" / cell.id / "cell.json";
+}
+
+// results.json from the cell files present in `out`, for the cells in `cells`.
+void assemble_results(const MatrixConfig& config, const std::vector<CellSpec>& cells,
+                      const fs::path& out, const json& shard) {
+  std::vector<json> finished;
+  json summary = {{"ok", 0}, {"failed", 0}, {"not_applicable", 0}};
+  for (const CellSpec& cell : cells) {
+    if (auto j = read_json_file(cell_file(out, cell))) {
+      summary[(*j)["status"].get<std::string>()] =
+          summary[(*j)["status"].get<std::string>()].get<int>() + 1;
+      finished.push_back(std::move(*j));
+    }
+  }
+  json results = {{"schema_version", kResultsSchemaVersion},
+                  {"machine", machine_context()},
+                  {"config", config.source},
+                  {"shard", shard},
+                  {"cells_expected", cells.size()},
+                  {"cells_finished", finished.size()},
+                  {"complete", finished.size() == cells.size()},
+                  {"summary", summary}};
+  results["derived"] = derive_matrix_conclusions(config, finished);
+  results["cells"] = finished;
+  write_text_file_atomically(out / "results.json", results.dump(1) + "\n");
+}
+
+std::string format_duration(double seconds) {
+  if (!std::isfinite(seconds)) return "?";
+  const int s = static_cast<int>(seconds + 0.5);
+  return s >= 60 ? fmt::format("{}m{:02d}s", s / 60, s % 60) : fmt::format("{}s", s);
+}
+
+}  // namespace
+
+std::pair<size_t, size_t> parse_shard(const std::string& text) {
+  size_t index = 0, count = 0;
+  char slash = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%zu%c%zu%c", &index, &slash, &count, &extra) != 3 ||
+      slash != '/' || count == 0 || index >= count)
+    throw InputError("--shard", text, "expected I/N with 0 <= I < N, for example 0/4");
+  return {index, count};
+}
+
+MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options) {
+  const fs::path saved_config = options.out / "matrix-config.json";
+  if (fs::exists(saved_config)) {
+    if (!options.resume)
+      throw InputError("--out", options.out.string(),
+                       "already holds a matrix run; use --resume to finish it or choose "
+                       "another folder");
+    const auto saved = read_json_file(saved_config);
+    if (!saved || *saved != config.source)
+      throw InputError("--out", options.out.string(),
+                       "holds a run of a different configuration; --resume needs the same one");
+  }
+  fs::create_directories(options.out);
+  write_text_file_atomically(saved_config, config.source.dump(2) + "\n");
+
+  const std::vector<CellSpec> all = enumerate_cells(config);
+  std::vector<CellSpec> mine;
+  for (const CellSpec& cell : all)
+    if (cell.index % options.shard_count == options.shard_index) mine.push_back(cell);
+  const json shard = {{"index", options.shard_index}, {"count", options.shard_count}};
+
+  MatrixSummary summary;
+  summary.cells_in_run = mine.size();
+  MatrixRun run(config, options);
+  const bool terminal = isatty(fileno(stderr));
+  const auto start = Clock::now();
+  size_t done = 0, computed_now = 0;
+  for (const CellSpec& cell : mine) {
+    ++done;
+    if (options.resume) {
+      if (auto existing = read_json_file(cell_file(options.out, cell))) {
+        const std::string status = (*existing)["status"];
+        summary.cells_failed += status == "failed";
+        summary.cells_not_applicable += status == "not_applicable";
+        continue;
+      }
+    }
+    const double elapsed = seconds_since(start);
+    const double eta = computed_now > 0 ? elapsed / static_cast<double>(computed_now) *
+                                              static_cast<double>(mine.size() - done + 1)
+                                        : std::nan("");
+    std::fprintf(stderr, "%s[%zu/%zu] %s  (elapsed %s, ETA %s)%s", terminal ? "\r\033[K" : "", done,
+                 mine.size(), cell.id.c_str(), format_duration(elapsed).c_str(),
+                 format_duration(eta).c_str(), terminal ? "" : "\n");
+    std::fflush(stderr);
+    const json result = run.run_cell(cell);
+    // The cell file is the commit point: written last, atomically, after its images.
+    write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
+    ++computed_now;
+    ++summary.cells_computed;
+    const std::string status = result["status"];
+    summary.cells_failed += status == "failed";
+    summary.cells_not_applicable += status == "not_applicable";
+    if (status == "failed")
+      std::fprintf(stderr, "%s  failed: %s\n", terminal ? "\n" : "",
+                   result["reason"].get<std::string>().c_str());
+    assemble_results(config, mine, options.out, shard);
+  }
+  if (terminal) std::fprintf(stderr, "\n");
+  assemble_results(config, mine, options.out, shard);
+  return summary;
+}
+
+void merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& out) {
+  if (shards.empty()) throw InputError("gibench merge", "", "give at least one shard folder");
+  std::optional<json> source;
+  for (const fs::path& shard : shards) {
+    const auto saved = read_json_file(shard / "matrix-config.json");
+    if (!saved)
+      throw InputError(shard.string(), "", "is not a matrix output (no matrix-config.json)");
+    if (source && *saved != *source)
+      throw InputError(shard.string(), "", "was run with a different configuration");
+    source = *saved;
+  }
+  const MatrixConfig config =
+      parse_matrix_config(*source, (shards[0] / "matrix-config.json").string(), "");
+  const std::vector<CellSpec> all = enumerate_cells(config);
+  fs::create_directories(out / "cells");
+  for (const fs::path& shard : shards) {
+    for (const CellSpec& cell : all) {
+      const fs::path from = shard / "cells" / cell.id;
+      if (!fs::exists(from / "cell.json") || !read_json_file(from / "cell.json")) continue;
+      const fs::path to = out / "cells" / cell.id;
+      fs::create_directories(to);
+      for (const auto& item : fs::directory_iterator(from))
+        if (item.is_regular_file() && item.path().filename().string()[0] != '.')
+          fs::copy_file(item.path(), to / item.path().filename(),
+                        fs::copy_options::overwrite_existing);
+    }
+  }
+  write_text_file_atomically(out / "matrix-config.json", source->dump(2) + "\n");
+  // Exactly what one unsharded run writes.
+  assemble_results(config, all, out, {{"index", 0}, {"count", 1}});
+}
+
+}  // namespace gibench

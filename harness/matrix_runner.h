@@ -1,0 +1,45 @@
+// Runs a benchmark matrix cell by cell, writing each finished cell atomically and
+// re-assembling results.json after each, so a run killed at any moment leaves valid results
+// and `--resume` computes only what is missing (issue 6).
+//
+// Output folder:
+//   matrix-config.json          the configuration as run (scenes resolved)
+//   results.json                every finished cell + derived rankings (docs/results-schema.md)
+//   cells/<id>/cell.json        one cell: status, timings, checkpoints with metrics
+//   cells/<id>/image.exr, .png  the cell's final image (linear EXR, sRGB preview)
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "harness/matrix_config.h"
+
+namespace gibench {
+
+struct MatrixOptions {
+  std::filesystem::path out;
+  std::filesystem::path store;  // reference store
+  bool resume = false;
+  size_t shard_index = 0, shard_count = 1;
+  int threads = 0;
+};
+
+struct MatrixSummary {
+  size_t cells_in_run = 0;    // this shard's cells
+  size_t cells_computed = 0;  // computed now (not resumed)
+  size_t cells_failed = 0;
+  size_t cells_not_applicable = 0;
+};
+
+MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options);
+
+// Joins shard output folders (same configuration) into `out`, with results.json assembled
+// exactly as a single run would have written it.
+void merge_matrix_outputs(const std::vector<std::filesystem::path>& shards,
+                          const std::filesystem::path& out);
+
+// Parses "I/N" with 0 ≤ I < N.
+std::pair<size_t, size_t> parse_shard(const std::string& text);
+
+}  // namespace gibench
