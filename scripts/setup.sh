@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian 12 package gibench needs to build, test and benchmark.
+# Installs every Debian 12 package gibench needs to build, test and benchmark
+# (with --fuzz, also clang-14 and libFuzzer for scripts/fuzz.sh).
 # Idempotent: packages already present are skipped, apt-get update runs only when something
 # is missing. Needs root (or sudo).
 set -euo pipefail
@@ -9,10 +10,15 @@ packages=(
   libembree-dev libtbb-dev
   libopenimageio-dev libopenexr-dev
   libglm-dev nlohmann-json3-dev
-  libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev
+  libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
   clang-format
 )
+
+# scripts/fuzz.sh also needs clang and libFuzzer.
+if [[ "${1:-}" == "--fuzz" ]]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

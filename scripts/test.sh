@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds, checks formatting, and runs every test: the ctest suite (unit, analytic
 # and statistical tests, the command-line tests) in the Release build, then the same suite
-# built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize").
+# built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize"),
+# then a 30-second libFuzzer smoke run of the scene loader (scripts/fuzz.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -16,3 +17,6 @@ cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)")
+
+echo "== fuzz smoke run (scene loader, 30 s)"
+bash scripts/fuzz.sh 30

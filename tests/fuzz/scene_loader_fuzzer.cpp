@@ -1,0 +1,22 @@
+// libFuzzer target for the scene loader (TESTING.md, "Bad input"): any byte string must
+// either load or raise gibench::InputError — never crash, hang, read out of bounds (ASan),
+// hit undefined behaviour (UBSan) or throw anything else. Run by scripts/fuzz.sh.
+#include <cstddef>
+#include <cstdint>
+#include <string_view>
+
+#include "common/input_error.h"
+#include "common/scene_loader.h"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  const std::string_view text(reinterpret_cast<const char*>(data), size);
+  try {
+    // Mesh paths resolve against a folder that does not exist, so the fuzzer never reads
+    // files of this machine; such references fail as InputError like any missing file.
+    const gibench::Scene scene = gibench::parse_scene(text, "/nonexistent-fuzz-dir/fuzz.json");
+    (void)gibench::required_features(scene);
+  } catch (const gibench::InputError&) {
+    // The expected outcome for malformed input.
+  }
+  return 0;
+}
