@@ -2,5 +2,24 @@
 add_library(gibench_algorithms STATIC
   registry.cpp
   path/path_tracer.cpp
+  radiosity/form_factors.cpp
+  radiosity/hierarchical_solver.cpp
+  radiosity/patch_hierarchy.cpp
+  radiosity/patch_locator.cpp
+  radiosity/progressive_solver.cpp
+  radiosity/radiosity.cpp
+  photon/photon_emission.cpp
+  photon/photon_map.cpp
+  photon/photon_mapper.cpp
+  photon/photon_tracer.cpp
+  photon/sppm.cpp
+  photon/visible_point.cpp
+  whitted/direct_lighting.cpp
+  whitted/emitter_integration.cpp
+  whitted/specular_branches.cpp
+  whitted/whitted_ray_tracer.cpp
 )
 target_link_libraries(gibench_algorithms PUBLIC gibench_common PRIVATE gibench_warnings)
+# Photon maps: nanoflann's header-only kd-tree (Debian libnanoflann-dev).
+find_package(nanoflann REQUIRED)
+target_link_libraries(gibench_algorithms PRIVATE nanoflann::nanoflann)

@@ -1,6 +1,10 @@
 #include "algorithms/registry.h"
 
 #include "algorithms/path/path_tracer.h"
+#include "algorithms/photon/photon_mapper.h"
+#include "algorithms/photon/sppm.h"
+#include "algorithms/radiosity/radiosity.h"
+#include "algorithms/whitted/whitted_ray_tracer.h"
 #include "common/input_error.h"
 #include "common/nearest_name.h"
 
@@ -16,6 +20,10 @@ std::unique_ptr<Algorithm> make() {
 const std::vector<AlgorithmEntry>& algorithm_table() {
   static const std::vector<AlgorithmEntry> table = {
       {&PathTracer::info, &make<PathTracer>},
+      {&WhittedRayTracer::info, &make<WhittedRayTracer>},
+      {&Radiosity::info, &make<Radiosity>},
+      {&PhotonMapper::info, &make<PhotonMapper>},
+      {&StochasticProgressivePhotonMapper::info, &make<StochasticProgressivePhotonMapper>},
   };
   return table;
 }

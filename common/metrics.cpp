@@ -59,47 +59,56 @@ double ssim_luminance(const RgbImage& test, const RgbImage& reference) {
   const double c1 = (0.01 * dynamic_range) * (0.01 * dynamic_range);
   const double c2 = (0.03 * dynamic_range) * (0.03 * dynamic_range);
 
+  // The Gaussian window is separable, and so is its clipping at the border (the clipped
+  // window is the product of clipped 1D windows), so every windowed mean is two 1D passes:
+  // 22 instead of 121 weights per pixel. Variances and covariance follow from the windowed
+  // second moments, E[ab] − E[a]E[b].
   constexpr int kRadius = 5;  // 11×11 window
   constexpr double kSigma = 1.5;
-  double weights[2 * kRadius + 1][2 * kRadius + 1];
-  for (int dy = -kRadius; dy <= kRadius; ++dy)
-    for (int dx = -kRadius; dx <= kRadius; ++dx)
-      weights[dy + kRadius][dx + kRadius] =
-          std::exp(-(dx * dx + dy * dy) / (2.0 * kSigma * kSigma));
-
+  double weights[2 * kRadius + 1];
+  for (int d = -kRadius; d <= kRadius; ++d)
+    weights[d + kRadius] = std::exp(-(d * d) / (2.0 * kSigma * kSigma));
+  const size_t n = a.size();
+  // Five fields to filter: a, b, a², b², ab.
+  std::vector<double> fields[5];
+  for (auto& f : fields) f.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    fields[0][i] = a[i];
+    fields[1][i] = b[i];
+    fields[2][i] = a[i] * a[i];
+    fields[3][i] = b[i] * b[i];
+    fields[4][i] = a[i] * b[i];
+  }
+  std::vector<double> row(n);
+  for (auto& f : fields) {
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double sum = 0.0, sum_w = 0.0;
+        for (int d = std::max(-kRadius, -x); d <= std::min(kRadius, w - 1 - x); ++d) {
+          sum += weights[d + kRadius] * f[static_cast<size_t>(y) * w + x + d];
+          sum_w += weights[d + kRadius];
+        }
+        row[static_cast<size_t>(y) * w + x] = sum / sum_w;
+      }
+    for (int y = 0; y < h; ++y)
+      for (int x = 0; x < w; ++x) {
+        double sum = 0.0, sum_w = 0.0;
+        for (int d = std::max(-kRadius, -y); d <= std::min(kRadius, h - 1 - y); ++d) {
+          sum += weights[d + kRadius] * row[static_cast<size_t>(y + d) * w + x];
+          sum_w += weights[d + kRadius];
+        }
+        f[static_cast<size_t>(y) * w + x] = sum / sum_w;
+      }
+  }
   double total = 0.0;
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      // Weighted local means, variances and covariance (Wang et al. eqs. 14–16), with the
-      // window clipped to the image and its weights renormalised.
-      double sum_w = 0.0, mean_a = 0.0, mean_b = 0.0;
-      for (int dy = -kRadius; dy <= kRadius; ++dy)
-        for (int dx = -kRadius; dx <= kRadius; ++dx) {
-          const int px = x + dx, py = y + dy;
-          if (px < 0 || py < 0 || px >= w || py >= h) continue;
-          const double wt = weights[dy + kRadius][dx + kRadius];
-          const size_t i = static_cast<size_t>(py) * w + px;
-          sum_w += wt;
-          mean_a += wt * a[i];
-          mean_b += wt * b[i];
-        }
-      mean_a /= sum_w;
-      mean_b /= sum_w;
-      double var_a = 0.0, var_b = 0.0, cov = 0.0;
-      for (int dy = -kRadius; dy <= kRadius; ++dy)
-        for (int dx = -kRadius; dx <= kRadius; ++dx) {
-          const int px = x + dx, py = y + dy;
-          if (px < 0 || py < 0 || px >= w || py >= h) continue;
-          const double wt = weights[dy + kRadius][dx + kRadius] / sum_w;
-          const size_t i = static_cast<size_t>(py) * w + px;
-          var_a += wt * (a[i] - mean_a) * (a[i] - mean_a);
-          var_b += wt * (b[i] - mean_b) * (b[i] - mean_b);
-          cov += wt * (a[i] - mean_a) * (b[i] - mean_b);
-        }
-      // Wang et al. eq. 13.
-      total += ((2.0 * mean_a * mean_b + c1) * (2.0 * cov + c2)) /
-               ((mean_a * mean_a + mean_b * mean_b + c1) * (var_a + var_b + c2));
-    }
+  for (size_t i = 0; i < n; ++i) {
+    const double mean_a = fields[0][i], mean_b = fields[1][i];
+    const double var_a = fields[2][i] - mean_a * mean_a;
+    const double var_b = fields[3][i] - mean_b * mean_b;
+    const double cov = fields[4][i] - mean_a * mean_b;
+    // Wang et al. eq. 13.
+    total += ((2.0 * mean_a * mean_b + c1) * (2.0 * cov + c2)) /
+             ((mean_a * mean_a + mean_b * mean_b + c1) * (var_a + var_b + c2));
   }
   return total / static_cast<double>(w * h);
 }

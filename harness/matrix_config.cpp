@@ -131,17 +131,21 @@ MatrixConfig load_matrix_config(const fs::path& file) {
 }
 
 MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
-  // Small enough to finish in minutes on two cores, references included; large enough that
-  // every algorithm gets a convergence curve over four budgets and two seeds.
+  // Sized to finish in about four minutes on the 2-core machine with a cold reference store:
+  // every algorithm, on the Cornell box, its spheres variant, the furnace and a point-light
+  // caustic (where photon mapping shines and the path tracer cannot go), at two equal-sample
+  // and two equal-time budgets, two seeds each. References use 512 samples (passes for
+  // sppm): their noise floor is recorded and errors below it are flagged.
   const json config = {
       {"format", 1},
       {"name", "default"},
-      {"scenes", {"cornell-box.json", "cornell-spheres.json", "furnace.json"}},
+      {"scenes",
+       {"cornell-box.json", "cornell-spheres.json", "furnace.json", "caustic-point.json"}},
       {"resolution", {64, 64}},
       {"algorithms", "all"},
-      {"budgets", {{{"samples", 4}}, {{"samples", 16}}, {{"samples", 64}}, {{"samples", 256}}}},
+      {"budgets", {{{"samples", 4}}, {{"samples", 16}}, {{"seconds", 0.5}}, {{"seconds", 2.0}}}},
       {"seeds", {1, 2}},
-      {"reference", {{"samples", 4096}, {"seed", 0}}},
+      {"reference", {{"samples", 512}, {"seed", 0}}},
       {"target_rel_mse", 1e-2}};
   return parse_matrix_config(config, "(embedded default matrix)", scenes_folder);
 }

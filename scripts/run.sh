@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job on its embedded default: set up, build, then run the default benchmark matrix
-# (the shipped scenes × every algorithm × four sample budgets × two seeds, against
+# (four shipped scenes × every algorithm × four budgets × two seeds, against
 # high-sample references built on first use) into out/matrix/. Extra arguments go to
 # `gibench matrix` (for example --config FILE, --out DIR or --resume).
 set -euo pipefail

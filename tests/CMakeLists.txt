@@ -20,6 +20,7 @@ gibench_add_test(test_bsdf test_bsdf.cpp)
 gibench_add_test(test_film test_film.cpp)
 gibench_add_test(test_path_tracer test_path_tracer.cpp)
 gibench_add_test(test_light_sampling test_light_sampling.cpp)
+gibench_add_test(test_whitted test_whitted.cpp)
 
 # The command line, end to end.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
@@ -29,5 +30,7 @@ gibench_add_test(test_robustness test_robustness.cpp)
 gibench_add_test(test_metrics test_metrics.cpp)
 gibench_add_test(test_reference_store test_reference_store.cpp)
 target_link_libraries(test_reference_store PRIVATE gibench_harness)
+gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
+gibench_add_test(test_radiosity test_radiosity.cpp)

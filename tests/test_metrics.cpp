@@ -56,6 +56,55 @@ TEST(Metrics, SsimOfIdenticalAndOfConstantImages) {
   EXPECT_NEAR(ssim_luminance(a, b), (1.0 + 1e-4) / (1.25 + 1e-4), 1e-12);
 }
 
+// Wang et al.'s definition evaluated directly: an 11×11 Gaussian window (σ = 1.5) clipped
+// at the border and renormalised, two-pass local statistics.
+double brute_force_ssim(const RgbImage& t, const RgbImage& r) {
+  auto lum = [](const dvec3& c) { return 0.2126 * c.x + 0.7152 * c.y + 0.0722 * c.z; };
+  double range = 0.0;
+  for (const auto& p : r.pixels) range = std::max(range, lum(p));
+  const double c1 = std::pow(0.01 * range, 2), c2 = std::pow(0.03 * range, 2);
+  double total = 0.0;
+  for (int y = 0; y < t.height; ++y)
+    for (int x = 0; x < t.width; ++x) {
+      double sw2 = 0, ma2 = 0, mb2 = 0;
+      for (int dy = -5; dy <= 5; ++dy)
+        for (int dx = -5; dx <= 5; ++dx) {
+          const int px = x + dx, py = y + dy;
+          if (px < 0 || py < 0 || px >= t.width || py >= t.height) continue;
+          const double wt = std::exp(-(dx * dx + dy * dy) / 4.5);
+          sw2 += wt;
+          ma2 += wt * lum(t.at(px, py));
+          mb2 += wt * lum(r.at(px, py));
+        }
+      ma2 /= sw2;
+      mb2 /= sw2;
+      double va2 = 0, vb2 = 0, cv2 = 0;
+      for (int dy = -5; dy <= 5; ++dy)
+        for (int dx = -5; dx <= 5; ++dx) {
+          const int px = x + dx, py = y + dy;
+          if (px < 0 || py < 0 || px >= t.width || py >= t.height) continue;
+          const double wt = std::exp(-(dx * dx + dy * dy) / 4.5) / sw2;
+          const double a = lum(t.at(px, py)) - ma2, b = lum(r.at(px, py)) - mb2;
+          va2 += wt * a * a;
+          vb2 += wt * b * b;
+          cv2 += wt * a * b;
+        }
+      total += ((2 * ma2 * mb2 + c1) * (2 * cv2 + c2)) /
+               ((ma2 * ma2 + mb2 * mb2 + c1) * (va2 + vb2 + c2));
+    }
+  return total / (t.width * t.height);
+}
+
+TEST(Metrics, SeparableSsimEqualsTheDirectDefinition) {
+  RgbImage reference(23, 17), test(23, 17);
+  for (int y = 0; y < 17; ++y)
+    for (int x = 0; x < 23; ++x) {
+      reference.at(x, y) = dvec3(0.2 + 0.1 * ((x * 13 + y * 7) % 9), 0.3, 0.1 * (x % 4));
+      test.at(x, y) = reference.at(x, y) * (1.0 + 0.05 * ((x * 5 + y * 11) % 7 - 3));
+    }
+  EXPECT_NEAR(ssim_luminance(test, reference), brute_force_ssim(test, reference), 1e-9);
+}
+
 TEST(Metrics, SsimFallsWithStructuralNoise) {
   RgbImage reference(32, 32), noisy(32, 32);
   for (int y = 0; y < 32; ++y)

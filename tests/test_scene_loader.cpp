@@ -95,9 +95,15 @@ json sphere_shape(const json& center = {0, 0, 5}, double radius = 1.0) {
 // ---------------------------------------------------------------------------------------
 // Shipped scenes
 
+TEST(ShippedScenes, CausticPointNeedsALightSideReference) {
+  const Scene scene = load_scene(kScenes / "caustic-point.json");
+  EXPECT_TRUE(required_features(scene).has(Feature::DeltaLightCaustics));
+  EXPECT_EQ(scene.metadata.reference_algorithm, "sppm");
+}
+
 TEST(ShippedScenes, AllLoadWithoutWarnings) {
-  for (const char* name :
-       {"cornell-box.json", "cornell-spheres.json", "furnace.json", "torus-instances.json"}) {
+  for (const char* name : {"cornell-box.json", "cornell-spheres.json", "furnace.json",
+                           "torus-instances.json", "caustic-point.json"}) {
     SCOPED_TRACE(name);
     Scene scene;
     ASSERT_NO_THROW(scene = load_scene(kScenes / name));

@@ -1,0 +1,186 @@
+#include "algorithms/photon/photon_mapper.h"
+
+#include <chrono>
+#include <mutex>
+
+#include "algorithms/photon/photon_tracer.h"
+#include "common/bsdf.h"
+#include "common/tile_renderer.h"
+
+namespace gibench {
+
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+// Random streams under one seed: camera samples, global photons, caustic photons.
+constexpr uint64_t kCameraStream = 0, kGlobalStream = 1, kCausticStream = 2;
+
+}  // namespace
+
+AlgorithmInfo PhotonMapper::info() {
+  AlgorithmInfo info;
+  info.name = "photon";
+  info.description =
+      "Classic two-pass photon mapping (Jensen): global and caustic maps, direct light by "
+      "next-event estimation, final gathering; biased (density estimation).";
+  info.supported = {
+      Feature::DiffuseMaterial, Feature::MirrorMaterial,    Feature::DielectricMaterial,
+      Feature::AreaLight,       Feature::PointLight,        Feature::DirectionalLight,
+      Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
+      Feature::ShadingNormals,  Feature::DeltaLightCaustics};
+  info.settings = {
+      SettingSpec::integer("global_photons", 200000, 1, 100000000,
+                           "photons emitted for the global map (stored at every diffuse hit)"),
+      SettingSpec::integer("caustic_photons", 200000, 1, 100000000,
+                           "photons emitted for the caustic map (light -> specular+ -> diffuse)"),
+      SettingSpec::integer("k", 50, 1, 10000, "photons per radiance estimate (k nearest)"),
+      SettingSpec::real("max_radius", 0.05, 1e-6, 1.0,
+                        "largest radius of an estimate, as a fraction of the scene's bounding "
+                        "radius"),
+      SettingSpec::choice("filter", "cone", {"cone", "box"},
+                          "density-estimation kernel: cone (Jensen 2001, k = 1) or box"),
+      SettingSpec::integer("gather_rays", 8, 0, 4096,
+                           "final-gather rays per sample for indirect diffuse light; 0 = the "
+                           "global map directly"),
+      SettingSpec::integer("max_bounces", 64, -1, 1000000,
+                           "scattering events per photon path and camera specular chain; -1 = "
+                           "unlimited"),
+  };
+  info.pass_unit = "sample per pixel";
+  return info;
+}
+
+void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint64_t seed) {
+  view_ = &view;
+  camera_.emplace(view.scene().camera);
+  lights_ = std::make_unique<LightSampler>(view);
+  seed_ = seed;
+  gather_rays_ = settings.integer("gather_rays");
+  max_bounces_ = settings.integer("max_bounces");
+  estimate_.k = static_cast<size_t>(settings.integer("k"));
+  estimate_.max_radius =
+      static_cast<float>(settings.real("max_radius")) * std::max(view.bounds_radius(), 1e-30f);
+  estimate_.filter = settings.choice("filter") == "box" ? PhotonFilter::Box : PhotonFilter::Cone;
+  passes_done_ = 0;
+  totals_ = {};
+
+  auto start = std::chrono::steady_clock::now();
+  const PhotonSource global_source(view, static_cast<uint64_t>(settings.integer("global_photons")));
+  const PhotonSource caustic_source(view,
+                                    static_cast<uint64_t>(settings.integer("caustic_photons")));
+  TracedPhotons global = trace_photons(
+      view, global_source, {PhotonStorage::Global, max_bounces_, seed, 0, kGlobalStream});
+  TracedPhotons caustic = trace_photons(
+      view, caustic_source, {PhotonStorage::Caustic, max_bounces_, seed, 0, kCausticStream});
+  trace_seconds_ = seconds_since(start);
+  global_emitted_ = global.emitted;
+  caustic_emitted_ = caustic.emitted;
+  photon_rays_ = global.rays + caustic.rays;
+
+  start = std::chrono::steady_clock::now();
+  global_ = std::make_unique<PhotonMap>(std::move(global.photons));
+  caustic_ = std::make_unique<PhotonMap>(std::move(caustic.photons));
+  build_seconds_ = seconds_since(start);
+}
+
+Color PhotonMapper::final_gather(const VisiblePoint& vp, Sampler& sampler, NearestScratch& scratch,
+                                 Counters& counters) const {
+  // The gather chain may use the scattering events the camera chain left (one is the
+  // gather bounce itself).
+  const int64_t remaining = max_bounces_ < 0 ? -1 : max_bounces_ - vp.bounces - 1;
+  if (max_bounces_ >= 0 && remaining < 0) return Color(0.0f);
+  Color sum(0.0f);
+  for (int64_t g = 0; g < gather_rays_; ++g) {
+    const float u_lobe = sampler.next_1d();
+    const vec2 u_direction = sampler.next_2d();
+    BsdfSample scattered;
+    if (!bsdf_sample(vp.hit, vp.wo, u_lobe, u_direction, scattered)) continue;
+    const VisiblePoint gathered = trace_to_diffuse(*view_, view_->spawn_ray(vp.hit, scattered.wi),
+                                                   sampler, remaining, false, counters.gather);
+    if (!gathered.found) continue;
+    ++counters.estimates;
+    // All photon paths: at the gathered point the map holds everything that arrives there.
+    EstimateSettings all = estimate_;
+    all.paths = kAllPhotonPaths;
+    sum += scattered.weight * gathered.throughput *
+           global_->radiance_estimate(gathered.hit, gathered.wo, all, scratch);
+  }
+  return sum / static_cast<float>(gather_rays_);
+}
+
+Color PhotonMapper::radiance(const Ray& ray, Sampler& sampler, NearestScratch& scratch,
+                             Counters& counters) const {
+  const VisiblePoint vp =
+      trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters.camera);
+  Color radiance = vp.emitted;
+  if (!vp.found) return radiance;
+  Color reflected = direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters.camera);
+  EstimateSettings caustic = estimate_;
+  caustic.paths = photon_path_bit(PhotonPath::Caustic);
+  reflected += caustic_->radiance_estimate(vp.hit, vp.wo, caustic, scratch);
+  ++counters.estimates;
+  if (gather_rays_ > 0) {
+    reflected += final_gather(vp, sampler, scratch, counters);
+  } else {
+    EstimateSettings indirect = estimate_;
+    indirect.paths = photon_path_bit(PhotonPath::Indirect);
+    reflected += global_->radiance_estimate(vp.hit, vp.wo, indirect, scratch);
+    ++counters.estimates;
+  }
+  return radiance + vp.throughput * reflected;
+}
+
+void PhotonMapper::advance(Film& film, int passes) {
+  const Camera& camera = *camera_;
+  const uint64_t first = passes_done_;
+  const uint64_t width = static_cast<uint64_t>(film.width());
+  std::mutex totals_mutex;
+  for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
+    Counters counters;
+    NearestScratch scratch;
+    for (int y = tile.y0; y < tile.y1; ++y) {
+      for (int x = tile.x0; x < tile.x1; ++x) {
+        const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
+        for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
+          Sampler sampler(seed_, pixel, s, kCameraStream);
+          const vec2 jitter = sampler.next_2d();
+          const Ray ray = camera.generate_ray(static_cast<float>(x) + jitter.x,
+                                              static_cast<float>(y) + jitter.y);
+          film.add_sample(x, y, radiance(ray, sampler, scratch, counters));
+        }
+      }
+    }
+    std::lock_guard lock(totals_mutex);
+    totals_.add(counters);
+  });
+  passes_done_ += static_cast<uint64_t>(passes);
+}
+
+nlohmann::json PhotonMapper::stats() const {
+  const Counters& c = totals_;
+  const uint64_t camera_side =
+      c.camera.camera_rays + c.camera.specular_rays + c.camera.shadow_rays + c.gather.specular_rays;
+  const size_t map_bytes = (global_ ? global_->bytes() : 0) + (caustic_ ? caustic_->bytes() : 0);
+  return {
+      {"samples_per_pixel", passes_done_},
+      {"rays_cast", camera_side + photon_rays_},
+      {"camera_rays", c.camera.camera_rays},
+      {"specular_rays", c.camera.specular_rays},
+      {"shadow_rays", c.camera.shadow_rays},
+      {"gather_rays", c.gather.specular_rays},
+      {"photon_rays", photon_rays_},
+      {"photons_emitted", {{"global", global_emitted_}, {"caustic", caustic_emitted_}}},
+      {"photons_stored",
+       {{"global", global_ ? global_->size() : 0}, {"caustic", caustic_ ? caustic_->size() : 0}}},
+      {"radiance_estimates", c.estimates},
+      {"photon_bytes", sizeof(Photon)},
+      {"peak_bytes", map_bytes},
+      {"photon_trace_seconds", trace_seconds_},
+      {"tree_build_seconds", build_seconds_},
+  };
+}
+
+}  // namespace gibench
