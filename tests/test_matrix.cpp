@@ -105,7 +105,8 @@ TEST_F(MatrixTest, UnmodelableSceneGivesNotApplicableCells) {
   j["algorithms"] = {{{"name", "path"}}};
   const MatrixSummary summary = run_matrix(parse_matrix_config(j, "c.json", root_), options("out"));
   EXPECT_EQ(summary.cells_not_applicable, 4u);
-  for (const json& cell : results(root_ / "out")["cells"]) {
+  const json r = results(root_ / "out");  // the loop must not range over a temporary
+  for (const json& cell : r["cells"]) {
     EXPECT_EQ(cell["status"], "not_applicable");
     EXPECT_EQ(cell["missing_features"], json::array({"delta_light_caustics"}));
   }
