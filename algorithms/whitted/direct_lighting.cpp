@@ -52,26 +52,30 @@ Color DirectLighting::emitter_irradiance(const Emitter& emitter, const SurfaceHi
                                          DirectLightCounters& counters) const {
   const EmitterDomain domain(emitter, hit.position);
   Color sum(0.0f);
-  for (int k = 0; k < rule_.count(); ++k) {
-    const EmitterPoint p = domain.point(rule_.point(k, sampler));
+  for (int k = 0, column = 0, row = 0; k < rule_.count(); ++k) {
+    const EmitterPoint p = domain.point(rule_.cell_point(column, row, sampler));
+    if (++column == rule_.side()) {
+      column = 0;
+      ++row;
+    }
     const vec3 d = p.position - hit.position;
     const float distance2 = glm::dot(d, d);
     if (!(distance2 > 0.0f)) continue;
-    // One division for the unit direction and the 1/d² (the shadow-ray loop's latency chain).
-    const float inverse_distance = 1.0f / std::sqrt(distance2);
-    const vec3 wi = d * inverse_distance;
-    const float cos_surface = glm::dot(wi, side.shading);
-    if (cos_surface <= 0.0f || glm::dot(wi, side.geometric) <= 0.0f) continue;
-    float cos_light = -glm::dot(wi, p.normal);
-    if (emitter.two_sided) cos_light = std::fabs(cos_light);
-    if (cos_light <= 0.0f) continue;
+    // cosθ_q cosθ_p / d² = (d·n_q / d²) (−d·n_p / d²): no square root on the way to the
+    // shadow ray, and each factor stays near 1/|d|, far from float's range limits.
+    const float inverse_distance2 = 1.0f / distance2;
+    const float cos_surface_over_distance = glm::dot(d, side.shading) * inverse_distance2;
+    if (cos_surface_over_distance <= 0.0f || glm::dot(d, side.geometric) <= 0.0f) continue;
+    float cos_light_over_distance = -glm::dot(d, p.normal) * inverse_distance2;
+    if (emitter.two_sided) cos_light_over_distance = std::fabs(cos_light_over_distance);
+    if (cos_light_over_distance <= 0.0f) continue;
     ++counters.shadow_rays;
     if (view_.occluded(view_.spawn_ray_to(hit, p.position, p.normal, p.error))) {
       ++counters.shadow_rays_blocked;
       continue;
     }
     // One term of (A/N) Σ L cosθ_q cosθ_p / d²; A/N is applied once below.
-    sum += emitter.radiance * (cos_surface * cos_light * inverse_distance * inverse_distance);
+    sum += emitter.radiance * (cos_surface_over_distance * cos_light_over_distance);
   }
   return sum * (domain.area() * inverse_samples_);
 }

@@ -48,33 +48,35 @@ class UnitSquareRule {
 
   LightSampling sampling() const { return sampling_; }
   int count() const { return count_; }
-  // Point `index` in [0, count): draws two numbers from `sampler` for random and stratified,
-  // none for grid.
-  vec2 point(int index, Sampler& sampler) const {
+  // k: points per row of the grid (1 for random).
+  int side() const { return side_; }
+
+  // The point of cell (column, row) for grid and stratified, a fresh uniform point for
+  // random: two numbers from `sampler` for random and stratified, none for grid. A loop
+  // over the N points steps column 0 … k − 1 within each row, as point(index) does.
+  vec2 cell_point(int column, int row, Sampler& sampler) const {
+    const vec2 cell(static_cast<float>(column), static_cast<float>(row));
     switch (sampling_) {
       case LightSampling::Grid:
-        return vec2(static_cast<float>(index % side_) + 0.5f,
-                    static_cast<float>(index / side_) + 0.5f) *
-               inverse_side_;
-      case LightSampling::Stratified: {
-        const vec2 jitter = sampler.next_2d();
+        return (cell + 0.5f) * inverse_side_;
+      case LightSampling::Stratified:
         // (i + ξ)/k < 1 for ξ ≤ 1 − 2^−24 in exact arithmetic; the clamp keeps float
         // rounding from producing the excluded edge u = 1.
-        return glm::min(
-            (vec2(static_cast<float>(index % side_), static_cast<float>(index / side_)) + jitter) *
-                inverse_side_,
-            vec2(kOneMinusEpsilon));
-      }
+        return glm::min((cell + sampler.next_2d()) * inverse_side_, vec2(kOneMinusEpsilon));
       case LightSampling::Random:
         break;
     }
     return sampler.next_2d();
   }
+  // Point `index` in [0, count): cell (index mod k, index div k).
+  vec2 point(int index, Sampler& sampler) const {
+    return cell_point(index % side_, index / side_, sampler);
+  }
 
  private:
   LightSampling sampling_;
   int count_;
-  int side_;  // k (1 for random, unused)
+  int side_;  // k (1 for random)
   float inverse_side_;
 };
 
