@@ -114,6 +114,7 @@ void RadiositySolve(benchmark::State& state) {
   }
   state.SetComplexityN(static_cast<int64_t>(hierarchy.patch_count()));
   state.counters["patches"] = static_cast<double>(hierarchy.patch_count());
+  state.counters["N"] = state.counters["patches"];
 }
 BENCHMARK_TEMPLATE(RadiositySolve, false)
     ->Name("RadiositySolve/progressive")

@@ -1,5 +1,6 @@
-// Ray-rate and path-tracer benchmarks at 256×256 on cornell-box (and torus-instances for
-// comparison); results and how to reproduce them: docs/performance.md.
+// Ray-rate and path-tracer benchmarks at 256×256 on cornell-box, and on cornell-box with a
+// procedural mesh of 2^20 triangles (blob_1m) where traversal dominates; results and how to
+// reproduce them: docs/performance.md.
 //
 //   CameraRays        bare Embree queries (rtcIntersect1) for jittered camera rays
 //   CameraSamples     full camera samples: ray, hit record, emission, film update
@@ -14,6 +15,7 @@
 #include <tbb/parallel_for.h>
 
 #include <chrono>
+#include <ctime>
 #include <map>
 #include <memory>
 #include <vector>
@@ -24,7 +26,7 @@
 #include "common/lights.h"
 #include "common/rng.h"
 #include "common/sampling.h"
-#include "common/scene_loader.h"
+#include "bench/bench_scenes.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
@@ -46,9 +48,8 @@ BenchScene& bench_scene(const std::string& name) {
   if (!slot)
     slot = [&] {
       auto b = std::make_unique<BenchScene>();
-      b->scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/" + name + ".json");
-      b->scene.camera.width = kResolution;
-      b->scene.camera.height = kResolution;
+      b->scene = name == "blob-1m" ? bench::cornell_box_with_blob(size_t{1} << 20, kResolution)
+                                   : bench::shipped_scene(name, kResolution);
       b->view = std::make_unique<SceneView>(b->scene);
       b->camera = std::make_unique<Camera>(b->scene.camera);
       const LightSampler lights(*b->view);
@@ -85,6 +86,13 @@ BenchScene& bench_scene(const std::string& name) {
 }
 
 using Clock = std::chrono::steady_clock;
+
+// CPU time of the whole process (every thread), in seconds.
+double process_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 // Traces a ray buffer in parallel chunks; returns the seconds taken.
 template <class Query>
@@ -188,20 +196,30 @@ BENCHMARK_CAPTURE(PathTracer, cornell_box, "cornell-box")
     ->Unit(benchmark::kMillisecond);
 
 // Each iteration renders one sample per pixel and then times the bare Embree queries on
-// buffers of the three ray kinds; the bare time for the path tracer's ray counts is
-// n_camera / r_camera + n_bounce / r_bounce + n_shadow / r_shadow.
+// buffers of the three ray kinds, so both are measured under the same machine load.
+//   target_ratio  the path tracer's rays/s over bare Embree's rate for incoherent (diffuse
+//                 bounce) rays: issue 10's target (≥ 0.8)
+//   efficiency    stricter: the bare time for the path tracer's own ray counts,
+//                 n_camera / r_camera + n_bounce / r_bounce + n_shadow / r_shadow, over the
+//                 path tracer's time (camera and shadow rays are cheaper than bounce rays)
+//   *_cpu         the same two ratios from process CPU time instead of wall time: on a
+//                 shared machine they move less with the other processes' load
 void PathTracerEfficiency(benchmark::State& state, const char* scene) {
   const BenchScene& b = bench_scene(scene);
   auto tracer = make_path_tracer(b, "5");
   Film film(kResolution, kResolution);
-  double path_seconds = 0.0, bare_seconds = 0.0;
-  uint64_t previous_camera = 0, previous_extension = 0, previous_shadow = 0;
+  double path_seconds = 0.0, bare_seconds = 0.0, bounce_seconds = 0.0;
+  double path_cpu = 0.0, bare_cpu = 0.0, bounce_cpu = 0.0;
+  uint64_t bounce_rays = 0, previous_camera = 0, previous_extension = 0, previous_shadow = 0;
   for (auto _ : state) {
+    const double cpu_start = process_cpu_seconds();
     const auto start = Clock::now();
     tracer->advance(film, 1);
     const double t = std::chrono::duration<double>(Clock::now() - start).count();
+    const double t_cpu = process_cpu_seconds() - cpu_start;
     state.SetIterationTime(t);
     path_seconds += t;
+    path_cpu += t_cpu;
     const auto stats = tracer->stats();
     const uint64_t camera = stats["camera_rays"].get<uint64_t>() - previous_camera;
     const uint64_t extension = stats["extension_rays"].get<uint64_t>() - previous_extension;
@@ -209,30 +227,45 @@ void PathTracerEfficiency(benchmark::State& state, const char* scene) {
     previous_camera += camera;
     previous_extension += extension;
     previous_shadow += shadow;
-    const double r_camera = static_cast<double>(b.camera_rays.size()) / trace_camera(b);
-    const double r_bounce = static_cast<double>(b.bounce_rays.size()) / trace_bounces(b);
-    const double r_shadow = static_cast<double>(b.shadow_rays.size()) / trace_shadows(b);
-    bare_seconds += static_cast<double>(camera) / r_camera +
-                    static_cast<double>(extension) / r_bounce +
-                    static_cast<double>(shadow) / r_shadow;
+    const double c0 = process_cpu_seconds();
+    const double t_camera = trace_camera(b);
+    const double c1 = process_cpu_seconds();
+    const double t_bounce = trace_bounces(b);
+    const double c2 = process_cpu_seconds();
+    const double t_shadow = trace_shadows(b);
+    const double c3 = process_cpu_seconds();
+    const auto n = [](const std::vector<Ray>& rays) { return static_cast<double>(rays.size()); };
+    bare_seconds += static_cast<double>(camera) * t_camera / n(b.camera_rays) +
+                    static_cast<double>(extension) * t_bounce / n(b.bounce_rays) +
+                    static_cast<double>(shadow) * t_shadow / n(b.shadow_rays);
+    bare_cpu += static_cast<double>(camera) * (c1 - c0) / n(b.camera_rays) +
+                static_cast<double>(extension) * (c2 - c1) / n(b.bounce_rays) +
+                static_cast<double>(shadow) * (c3 - c2) / n(b.shadow_rays);
+    bounce_seconds += t_bounce;
+    bounce_cpu += c2 - c1;
+    bounce_rays += b.bounce_rays.size();
   }
+  const double path_rays = tracer->stats()["rays_cast"].get<double>();
+  const double bounce = static_cast<double>(bounce_rays);
+  state.counters["target_ratio"] = (path_rays / path_seconds) / (bounce / bounce_seconds);
+  state.counters["target_ratio_cpu"] = (path_rays / path_cpu) / (bounce / bounce_cpu);
   state.counters["efficiency"] = bare_seconds / path_seconds;
-  state.counters["path_rays_per_s"] =
-      benchmark::Counter(tracer->stats()["rays_cast"].get<double>(), benchmark::Counter::kIsRate);
+  state.counters["efficiency_cpu"] = bare_cpu / path_cpu;
+  state.counters["path_rays_per_s"] = benchmark::Counter(path_rays, benchmark::Counter::kIsRate);
+  state.counters["bare_incoherent_rays_per_s"] = bounce / bounce_seconds;
 }
 BENCHMARK_CAPTURE(PathTracerEfficiency, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-// A larger mesh (2 400 instanced triangles) for comparison: shading cost per ray stays, the
-// traversal cost grows.
-BENCHMARK_CAPTURE(DiffuseBounceRays, torus_instances, "torus-instances")
+// About a million triangles: the shading cost per ray stays, the traversal cost grows.
+BENCHMARK_CAPTURE(CameraRays, blob_1m, "blob-1m")->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(DiffuseBounceRays, blob_1m, "blob-1m")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(PathTracerEfficiency, torus_instances, "torus-instances")
+BENCHMARK_CAPTURE(PathTracer, blob_1m, "blob-1m")->UseManualTime()->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(PathTracerEfficiency, blob_1m, "blob-1m")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace gibench
-
-BENCHMARK_MAIN();

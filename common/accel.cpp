@@ -34,9 +34,18 @@ RTCRay to_embree(const Ray& ray) {
 
 }  // namespace
 
+// Everything fill_hit needs about one Embree geometry, in one place: a hit costs one record
+// lookup instead of a walk through the scene's vectors.
 struct SceneView::GeometryRecord {
   const Shape* shape = nullptr;  // a shape of this layer, or
   int32_t instance = -1;         // the instance this top-level geometry places
+  const Material* material = nullptr;
+  // Index of the shape's first primitive in emitters_, or -1 (top-level shapes only: a
+  // prototype's shapes have one per instance, in first_emitter_).
+  int32_t first_emitter = -1;
+  // Unit geometric normal per triangle, (p1 − p0) × (p2 − p0) normalised once at build time
+  // rather than at every hit (object space for prototype shapes).
+  std::vector<vec3> unit_normals;
 };
 
 struct SceneView::Layer {
@@ -75,7 +84,9 @@ SceneView::SceneView(const Scene& scene)
     const unsigned id = static_cast<unsigned>(top_->records.size());
     rtcAttachGeometryByID(top_->scene, geometry, id);
     rtcReleaseGeometry(geometry);
-    top_->records.push_back(GeometryRecord{nullptr, static_cast<int32_t>(i)});
+    GeometryRecord record;
+    record.instance = static_cast<int32_t>(i);
+    top_->records.push_back(std::move(record));
     const mat4 to_object = glm::inverse(instance.object_to_world);
     instance_transforms_.push_back(
         InstanceTransform{instance.object_to_world, to_object, glm::transpose(mat3(to_object))});
@@ -129,7 +140,19 @@ void SceneView::build_layer(Layer& layer, const std::vector<Shape>& shapes) {
     const unsigned id = static_cast<unsigned>(layer.records.size());
     rtcAttachGeometryByID(layer.scene, geometry, id);
     rtcReleaseGeometry(geometry);
-    layer.records.push_back(GeometryRecord{&shape, -1});
+    GeometryRecord record;
+    record.shape = &shape;
+    record.material = &scene_.materials[shape.material];
+    if (shape.kind == ShapeKind::Mesh) {
+      record.unit_normals.reserve(shape.mesh.triangles.size());
+      for (const glm::uvec3& tri : shape.mesh.triangles) {
+        const vec3& p0 = shape.mesh.positions[tri.x];
+        record.unit_normals.push_back(glm::normalize(
+            glm::cross(shape.mesh.positions[tri.y] - p0, shape.mesh.positions[tri.z] - p0)));
+      }
+      geometry_bytes_ += record.unit_normals.size() * sizeof(vec3);
+    }
+    layer.records.push_back(std::move(record));
     device_->throw_if_error("adding " + shape.json_path);
   }
   rtcCommitScene(layer.scene);
@@ -172,6 +195,8 @@ void SceneView::collect_emitters() {
     }
   };
   for (const Shape& shape : scene_.shapes) add_shape(shape, mat4(1.0f), first_emitter_[0]);
+  for (size_t g = 0; g < scene_.shapes.size(); ++g)
+    top_->records[g].first_emitter = first_emitter_[0][g];
   for (size_t i = 0; i < scene_.instances.size(); ++i) {
     const Instance& instance = scene_.instances[i];
     for (const Shape& shape : scene_.prototypes[instance.prototype].shapes)
@@ -218,19 +243,20 @@ bool SceneView::occluded(const Ray& ray) const {
 
 void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hit) const {
   const unsigned instance_geometry = rayhit.hit.instID[0];
-  const Shape* shape = nullptr;
+  const GeometryRecord* record = nullptr;
   const InstanceTransform* transform = nullptr;
   int32_t first_emitter = -1;
   if (instance_geometry != RTC_INVALID_GEOMETRY_ID) {
     const int32_t i = top_->records[instance_geometry].instance;
     const Instance& instance = scene_.instances[static_cast<size_t>(i)];
-    shape = prototypes_[instance.prototype]->records[rayhit.hit.geomID].shape;
+    record = &prototypes_[instance.prototype]->records[rayhit.hit.geomID];
     transform = &instance_transforms_[static_cast<size_t>(i)];
     first_emitter = first_emitter_[1 + static_cast<size_t>(i)][rayhit.hit.geomID];
   } else {
-    shape = top_->records[rayhit.hit.geomID].shape;
-    first_emitter = first_emitter_[0][rayhit.hit.geomID];
+    record = &top_->records[rayhit.hit.geomID];
+    first_emitter = record->first_emitter;
   }
+  const Shape* shape = record->shape;
 
   vec3 p_object, ng_object, ns_object, error_object;
   bool has_shading_normal = false;
@@ -258,7 +284,7 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
     // The hit point from barycentrics, not origin + t·direction (TESTING.md, ray spawning).
     p_object = w * p0 + u * p1 + v * p2;
     error_object = barycentric_point_error(vec3(w, u, v), p0, p1, p2);
-    ng_object = glm::cross(p1 - p0, p2 - p0);
+    ng_object = record->unit_normals[rayhit.hit.primID];
     if (!mesh.normals.empty()) {
       ns_object = w * mesh.normals[tri.x] + u * mesh.normals[tri.y] + v * mesh.normals[tri.z];
       has_shading_normal = true;
@@ -276,7 +302,7 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
   } else {
     hit.position = p_object;
     hit.position_error = error_object;
-    hit.geometric_normal = glm::normalize(ng_object);
+    hit.geometric_normal = ng_object;  // already unit
   }
   hit.shading_normal = hit.geometric_normal;
   if (has_shading_normal) {
@@ -287,7 +313,7 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
       hit.shading_normal = ns;
     }
   }
-  hit.material = &scene_.materials[shape->material];
+  hit.material = record->material;
   hit.emitter = first_emitter < 0
                     ? -1
                     : first_emitter + static_cast<int32_t>(

@@ -18,6 +18,25 @@ vec3 spherical_direction(float sin_theta, float cos_theta, float phi) {
   return vec3(sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta);
 }
 
+// (cos a, sin a) for |a| ≤ π/4 by their Taylor polynomials to degree 10 and 9, evaluated by
+// Horner's rule. The truncation errors, a¹²/12! ≤ 1.2e-10 and a¹¹/11! ≤ 1.8e-9, are far below
+// float's 6e-8 rounding, so this matches std::cos / std::sin to about one ulp while skipping
+// their general range reduction (the concentric map is on every diffuse bounce's path; the
+// libm sincosf call was 3% of the path tracer's time).
+vec2 cos_sin_quarter_turn(float a) {
+  const float a2 = a * a;
+  const float cos_a =
+      1.0f +
+      a2 * (-1.0f / 2.0f +
+            a2 * (1.0f / 24.0f +
+                  a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f + a2 * (-1.0f / 3628800.0f)))));
+  const float sin_a =
+      a * (1.0f +
+           a2 * (-1.0f / 6.0f +
+                 a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f + a2 * (1.0f / 362880.0f)))));
+  return vec2(cos_a, sin_a);
+}
+
 }  // namespace
 
 vec2 uniform_disk_concentric(vec2 u) {
@@ -26,16 +45,14 @@ vec2 uniform_disk_concentric(vec2 u) {
   const vec2 offset = 2.0f * u - vec2(1.0f);
   if (offset.x == 0.0f && offset.y == 0.0f) return vec2(0.0f);
 
-  float radius;
-  float theta;
+  // Within a wedge the angle from the wedge's axis is a = (π/4)·(minor / major) ∈ [−π/4, π/4];
+  // the wedges around ±y have θ = π/2 − a, whose cos and sin are sin a and cos a.
   if (std::fabs(offset.x) > std::fabs(offset.y)) {
-    radius = offset.x;
-    theta = (kPi / 4.0f) * (offset.y / offset.x);
-  } else {
-    radius = offset.y;
-    theta = kPi / 2.0f - (kPi / 4.0f) * (offset.x / offset.y);
+    const vec2 cs = cos_sin_quarter_turn((kPi / 4.0f) * (offset.y / offset.x));
+    return offset.x * cs;
   }
-  return radius * vec2(std::cos(theta), std::sin(theta));
+  const vec2 cs = cos_sin_quarter_turn((kPi / 4.0f) * (offset.x / offset.y));
+  return offset.y * vec2(cs.y, cs.x);
 }
 
 vec3 cosine_hemisphere(vec2 u) {

@@ -13,6 +13,7 @@ packages=(
   libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
   clang-format
+  python3
 )
 
 # scripts/fuzz.sh also needs clang and libFuzzer.
