@@ -42,12 +42,10 @@ ProbeResult spawn_probe(const std::string& algorithm) {
     throw std::runtime_error("cannot start the memory probe");
   int status = 0;
   rusage usage{};
-  if (wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) ||
-      WEXITSTATUS(status) != 0)
+  if (wait4(child, &status, 0, &usage) != child || !WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw std::runtime_error("the memory probe for " + algorithm + " failed");
   ProbeResult result;
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.peak_rss_bytes = 1024.0 * static_cast<double>(usage.ru_maxrss);  // ru_maxrss is KiB
   return result;
 }

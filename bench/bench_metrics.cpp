@@ -36,9 +36,8 @@ void ImageMetrics(benchmark::State& state) {
   const auto [reference, test] = image_pair(side);
   for (auto _ : state) benchmark::DoNotOptimize(compute_metrics(test, reference));
   const double megapixels = static_cast<double>(side) * side * 1e-6;
-  state.counters["megapixels_per_s"] =
-      benchmark::Counter(megapixels * static_cast<double>(state.iterations()),
-                         benchmark::Counter::kIsRate);
+  state.counters["megapixels_per_s"] = benchmark::Counter(
+      megapixels * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(ImageMetrics)->Arg(256)->Arg(1024)->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -21,12 +21,12 @@
 #include <vector>
 
 #include "algorithms/path/path_tracer.h"
+#include "bench/bench_scenes.h"
 #include "common/bsdf.h"
 #include "common/camera.h"
 #include "common/lights.h"
 #include "common/rng.h"
 #include "common/sampling.h"
-#include "bench/bench_scenes.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {

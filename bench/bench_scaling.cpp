@@ -22,8 +22,7 @@ int passes_for(const std::string& algorithm) {
   return 8;
 }
 
-double timed_render(const AlgorithmEntry& entry, const SceneView& view, int threads,
-                    int passes) {
+double timed_render(const AlgorithmEntry& entry, const SceneView& view, int threads, int passes) {
   const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
                                   static_cast<size_t>(threads));
   auto algorithm = entry.create();

@@ -26,14 +26,12 @@ vec3 spherical_direction(float sin_theta, float cos_theta, float phi) {
 vec2 cos_sin_quarter_turn(float a) {
   const float a2 = a * a;
   const float cos_a =
-      1.0f +
-      a2 * (-1.0f / 2.0f +
-            a2 * (1.0f / 24.0f +
-                  a2 * (-1.0f / 720.0f + a2 * (1.0f / 40320.0f + a2 * (-1.0f / 3628800.0f)))));
+      1.0f + a2 * (-1.0f / 2.0f +
+                   a2 * (1.0f / 24.0f + a2 * (-1.0f / 720.0f +
+                                              a2 * (1.0f / 40320.0f + a2 * (-1.0f / 3628800.0f)))));
   const float sin_a =
-      a * (1.0f +
-           a2 * (-1.0f / 6.0f +
-                 a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f + a2 * (1.0f / 362880.0f)))));
+      a * (1.0f + a2 * (-1.0f / 6.0f +
+                        a2 * (1.0f / 120.0f + a2 * (-1.0f / 5040.0f + a2 * (1.0f / 362880.0f)))));
   return vec2(cos_a, sin_a);
 }
 
