@@ -14,12 +14,21 @@ namespace fs = std::filesystem;
 namespace {
 
 // A sibling path with the same extension (OpenImageIO picks the format from it) that no
-// other writer in this or another process uses.
+// other writer in this or another process uses. The host name is part of it because the
+// processes of a distributed run share folders over the network, and pids repeat across
+// hosts.
 fs::path temporary_sibling(const fs::path& file) {
   static std::atomic<uint64_t> counter{0};
+  static const std::string host = [] {
+    char buffer[256] = {0};
+    gethostname(buffer, sizeof buffer - 1);
+    return std::string(buffer);
+  }();
   std::string name(".");
   name.append(file.stem().string());
   name.append(".partial-");
+  name.append(host);
+  name.append("-");
   name.append(std::to_string(getpid()));
   name.append("-");
   name.append(std::to_string(counter++));

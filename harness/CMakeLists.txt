@@ -9,6 +9,10 @@ add_library(gibench_harness STATIC
   matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp
+  slurm_command.cpp
+  slurm_manifest.cpp
+  slurm_script.cpp
+  slurm_submit.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
                       PRIVATE gibench_warnings)

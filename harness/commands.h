@@ -9,6 +9,7 @@
 #include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
+#include "harness/slurm_command.h"
 
 namespace gibench {
 

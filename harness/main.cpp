@@ -87,11 +87,36 @@ int main(int argc, char** argv) {
   matrix->add_option("--threads", matrix_options.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
   matrix->add_option("--store", matrix_store_text, "Reference store folder");
+  size_t cell_index = 0;
+  auto* cell_option =
+      matrix->add_option("--cell", cell_index,
+                         "Run only cell INDEX into a prepared --out (one task of gibench slurm)");
+  cell_option->excludes(matrix->get_option("--shard"));
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
   merge->add_option("shards", merge_inputs, "Shard output folders")->required();
   merge->add_option("--out", merge_out, "Merged output folder")->required();
+
+  // slurm
+  SlurmCommandOptions slurm_options;
+  std::string slurm_store_text;
+  size_t max_parallel = 0;
+  CLI::App* slurm =
+      app.add_subcommand("slurm", "Run a matrix on a Slurm cluster as job arrays (--submit)");
+  slurm->add_option("--config", slurm_options.config, "Matrix configuration (JSON)")->required();
+  slurm->add_option("--out", slurm_options.out, "Output folder on a shared file system")
+      ->required();
+  auto* max_parallel_option =
+      slurm->add_option("--max-parallel", max_parallel, "Tasks of an array running at once");
+  slurm->add_option("--partition", slurm_options.partition, "Slurm partition");
+  slurm->add_option("--constraint", slurm_options.constraint,
+                    "Node features the tasks need (pins cells to one node type)");
+  slurm->add_option("--cpus-per-task", slurm_options.cpus_per_task, "CPUs (threads) per task")
+      ->check(CLI::Range(1, 4096));
+  slurm->add_option("--time-limit", slurm_options.time_limit, "sbatch --time for every job");
+  slurm->add_option("--store", slurm_store_text, "Reference store folder on a shared file system");
+  slurm->add_flag("--submit", slurm_options.submit, "Submit the jobs (default: write them only)");
 
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
@@ -142,11 +167,17 @@ int main(int argc, char** argv) {
         matrix_options.shard_index = index;
         matrix_options.shard_count = count;
       }
+      if (!cell_option->empty()) matrix_options.cell_index = cell_index;
       return matrix_command(config, GIBENCH_SOURCE_SCENES_DIR, matrix_options);
     }
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
       return merge_command(shards, merge_out);
+    }
+    if (*slurm) {
+      if (!max_parallel_option->empty()) slurm_options.max_parallel = max_parallel;
+      if (!slurm_store_text.empty()) slurm_options.store = slurm_store_text;
+      return slurm_command(slurm_options);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

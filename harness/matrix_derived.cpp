@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 #include "common/statistics.h"
 
@@ -86,6 +87,22 @@ double time_to_target(const json& checkpoints, double target) {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// The hosts and CPU models the given ok cells ran on. Times measured on different CPU models
+// are not comparable, so a time-based comparison over them carries mixed_cpus (a report shows
+// it as a warning); different hosts of one model are fine, mixed_hosts only says so. Cells
+// written before cells recorded their machine count as unknown and are left out.
+json machines_of(const std::vector<const json*>& cells) {
+  std::set<std::string> hosts, cpus;
+  for (const json* cell : cells) {
+    if (cell->contains("host")) hosts.insert((*cell)["host"].get<std::string>());
+    if (cell->contains("cpu")) cpus.insert((*cell)["cpu"].get<std::string>());
+  }
+  return {{"hosts", hosts},
+          {"cpus", cpus},
+          {"mixed_hosts", hosts.size() > 1},
+          {"mixed_cpus", cpus.size() > 1}};
+}
+
 }  // namespace
 
 json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<json>& cells) {
@@ -95,16 +112,24 @@ json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<jso
     json out = {{"equal_samples", json::object()},
                 {"equal_time", json::object()},
                 {"time_to_target", json::object()},
-                {"convergence_slope", json::object()}};
+                {"convergence_slope", json::object()},
+                {"equal_time_machines", json::object()}};
+    std::vector<const json*> scene_cells;
+    for (const json& cell : cells)
+      if (cell["scene_index"] == s && cell["status"] == "ok") scene_cells.push_back(&cell);
+    out["machines"] = machines_of(scene_cells);
     for (size_t b = 0; b < config.budgets.size(); ++b) {
       const Budget& budget = config.budgets[b];
       std::vector<std::pair<double, std::string>> ranking;
+      std::vector<const json*> compared;
       for (const AlgorithmVariant& variant : config.variants) {
         std::vector<double> errors;
         for (const json& cell : cells)
           if (cell["scene_index"] == s && cell["budget_index"] == b &&
-              cell["label"] == variant.label && cell["status"] == "ok")
+              cell["label"] == variant.label && cell["status"] == "ok") {
             errors.push_back(cell["final_metrics"]["rel_mse"].get<double>());
+            compared.push_back(&cell);
+          }
         if (errors.empty()) continue;
         double mean = 0.0;
         for (double e : errors) mean += e / static_cast<double>(errors.size());
@@ -116,6 +141,8 @@ json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<jso
         list.push_back({{"label", label}, {"mean_rel_mse", error}});
       out[budget.kind == Budget::Kind::Samples ? "equal_samples" : "equal_time"][budget.label()] =
           list;
+      if (budget.kind == Budget::Kind::Seconds)
+        out["equal_time_machines"][budget.label()] = machines_of(compared);
     }
     for (const AlgorithmVariant& variant : config.variants) {
       // Per seed: the ok cell with the largest budget (most checkpoints) of this variant.

@@ -3,7 +3,9 @@
 //   time to reach the target relMSE (log-log interpolation between checkpoints),
 //   the convergence slope of log relMSE against log render time, fitted per seed by least
 //   squares over the checkpoints of the variant's largest budget, with its mean and a 95%
-//   Student-t confidence interval over seeds.
+//   Student-t confidence interval over seeds,
+//   and the hosts and CPU models behind the time-based conclusions, with mixed_cpus when
+//   cells measured on different CPU models are compared (a distributed run).
 #pragma once
 
 #include <nlohmann/json.hpp>

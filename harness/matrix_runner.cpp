@@ -86,7 +86,7 @@ struct SceneContext {
 class MatrixRun {
  public:
   MatrixRun(const MatrixConfig& config, const MatrixOptions& options)
-      : config_(config), options_(options) {}
+      : config_(config), options_(options), machine_(provenance_context()) {}
 
   SceneContext& scene(size_t index) {
     auto& slot = scenes_[index];
@@ -134,7 +134,11 @@ class MatrixRun {
                 {"budget", budget.to_json()},
                 {"budget_label", budget.label()},
                 {"budget_index", cell.budget},
-                {"seed", cell.seed}};
+                {"seed", cell.seed},
+                // Where the cell ran: a distributed run spreads cells over nodes, and
+                // equal-time comparisons are only fair on one CPU model (matrix_derived.h).
+                {"host", machine_["host"]},
+                {"cpu", machine_["cpu"]}};
     auto fail = [&](const std::string& reason) {
       out["status"] = "failed";
       out["reason"] = reason;
@@ -241,6 +245,7 @@ class MatrixRun {
  private:
   const MatrixConfig& config_;
   const MatrixOptions& options_;
+  const json machine_;
   std::map<size_t, std::unique_ptr<SceneContext>> scenes_;
 };
 
@@ -290,25 +295,55 @@ std::pair<size_t, size_t> parse_shard(const std::string& text) {
   return {index, count};
 }
 
-MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options) {
-  const fs::path saved_config = options.out / "matrix-config.json";
+void prepare_matrix_output(const MatrixConfig& config, const fs::path& out, bool resume) {
+  const fs::path saved_config = out / "matrix-config.json";
   if (fs::exists(saved_config)) {
-    if (!options.resume)
-      throw InputError("--out", options.out.string(),
+    if (!resume)
+      throw InputError("--out", out.string(),
                        "already holds a matrix run; use --resume to finish it or choose "
                        "another folder");
     const auto saved = read_json_file(saved_config);
     if (!saved || *saved != config.source)
-      throw InputError("--out", options.out.string(),
+      throw InputError("--out", out.string(),
                        "holds a run of a different configuration; --resume needs the same one");
   }
-  fs::create_directories(options.out);
+  fs::create_directories(out);
   write_text_file_atomically(saved_config, config.source.dump(2) + "\n");
+}
+
+std::vector<CellSpec> uncommitted_cells(const MatrixConfig& config, const fs::path& out) {
+  std::vector<CellSpec> missing;
+  for (const CellSpec& cell : enumerate_cells(config))
+    if (!read_json_file(cell_file(out, cell))) missing.push_back(cell);
+  return missing;
+}
+
+MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options) {
+  const bool single_cell = options.cell_index.has_value();
+  if (single_cell) {
+    // Tasks of one distributed run share the folder: the configuration was written once
+    // before they started, and rewriting it here would race with the other tasks.
+    const auto saved = read_json_file(options.out / "matrix-config.json");
+    if (!saved)
+      throw InputError("--out", options.out.string(),
+                       "holds no matrix-config.json; --cell runs one cell of a prepared run "
+                       "(see gibench slurm)");
+    if (*saved != config.source)
+      throw InputError("--out", options.out.string(),
+                       "holds a run of a different configuration; --cell needs the same one");
+  } else {
+    prepare_matrix_output(config, options.out, options.resume);
+  }
 
   const std::vector<CellSpec> all = enumerate_cells(config);
+  if (single_cell && *options.cell_index >= all.size())
+    throw InputError("--cell", std::to_string(*options.cell_index),
+                     fmt::format("the matrix has cells 0 to {}", all.size() - 1));
   std::vector<CellSpec> mine;
   for (const CellSpec& cell : all)
-    if (cell.index % options.shard_count == options.shard_index) mine.push_back(cell);
+    if (single_cell ? cell.index == *options.cell_index
+                    : cell.index % options.shard_count == options.shard_index)
+      mine.push_back(cell);
   const json shard = {{"index", options.shard_index}, {"count", options.shard_count}};
 
   MatrixSummary summary;
@@ -319,7 +354,7 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
   size_t done = 0, computed_now = 0;
   for (const CellSpec& cell : mine) {
     ++done;
-    if (options.resume) {
+    if (options.resume || single_cell) {
       if (auto existing = read_json_file(cell_file(options.out, cell))) {
         const std::string status = (*existing)["status"];
         summary.cells_failed += status == "failed";
@@ -346,10 +381,10 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     if (status == "failed")
       std::fprintf(stderr, "%s  failed: %s\n", terminal ? "\n" : "",
                    result["reason"].get<std::string>().c_str());
-    assemble_results(config, mine, options.out, shard);
+    if (!single_cell) assemble_results(config, mine, options.out, shard);
   }
   if (terminal) std::fprintf(stderr, "\n");
-  assemble_results(config, mine, options.out, shard);
+  if (!single_cell) assemble_results(config, mine, options.out, shard);
   return summary;
 }
 
@@ -369,6 +404,8 @@ void merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& o
   const std::vector<CellSpec> all = enumerate_cells(config);
   fs::create_directories(out / "cells");
   for (const fs::path& shard : shards) {
+    std::error_code not_there;
+    if (fs::equivalent(shard, out, not_there)) continue;  // its cells are already in place
     for (const CellSpec& cell : all) {
       const fs::path from = shard / "cells" / cell.id;
       if (!fs::exists(from / "cell.json") || !read_json_file(from / "cell.json")) continue;

@@ -23,6 +23,10 @@ struct MatrixOptions {
   bool resume = false;
   size_t shard_index = 0, shard_count = 1;
   int threads = 0;
+  // Run exactly this cell (one task of a distributed run, docs/distributed.md): the output
+  // folder must already hold the same matrix-config.json, a cell with a valid cell.json is
+  // skipped, and results.json is left to the merge step, since many tasks share the folder.
+  std::optional<size_t> cell_index;
 };
 
 struct MatrixSummary {
@@ -34,8 +38,19 @@ struct MatrixSummary {
 
 MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options);
 
+// Writes `out`/matrix-config.json for a run of `config`, refusing (InputError) a folder that
+// holds another run, or this run's when `resume` is false. run_matrix calls it; a distributed
+// run calls it once before its tasks start.
+void prepare_matrix_output(const MatrixConfig& config, const std::filesystem::path& out,
+                           bool resume);
+
+// The cells of `config` that `out` holds no valid cell.json for: what a resumed run computes.
+std::vector<CellSpec> uncommitted_cells(const MatrixConfig& config,
+                                        const std::filesystem::path& out);
+
 // Joins shard output folders (same configuration) into `out`, with results.json assembled
-// exactly as a single run would have written it.
+// exactly as a single run would have written it. `out` may be one of the shards (the cells
+// of a distributed run all live in one folder): its cells stay where they are.
 void merge_matrix_outputs(const std::vector<std::filesystem::path>& shards,
                           const std::filesystem::path& out);
 

@@ -1,6 +1,12 @@
 #include "harness/reference_store.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 
 #include "algorithms/registry.h"
@@ -101,6 +107,66 @@ std::optional<Reference> load_stored(const fs::path& folder, const std::string& 
   return ref;
 }
 
+// What decides a reference's image, and so its key and folder in the store.
+struct ReferencePlan {
+  std::string algorithm;
+  json identity;
+  std::string key;
+  fs::path folder;
+};
+
+ReferencePlan plan_reference(const ReferenceRequest& request, const fs::path& store) {
+  const Scene scene = load_scene_for_render(request.scene_file, request.resolution);
+  const std::string& algorithm = scene.metadata.reference_algorithm;
+  const AlgorithmEntry& entry = find_algorithm(algorithm);
+  const AlgorithmInfo info = entry.info();
+  const FeatureSet missing = required_features(scene).missing_from(info.supported);
+  if (!missing.empty())
+    throw InputError(request.scene_file.string(), "reference_algorithm",
+                     "the reference algorithm '" + algorithm +
+                         "' cannot sample this scene's light paths: it lacks " +
+                         join_feature_names(missing));
+  const Settings settings = Settings::resolve(info.settings, request.settings, algorithm);
+  ReferencePlan plan;
+  plan.algorithm = algorithm;
+  plan.identity = {{"scene_content_hash", scene_content_hash(scene)},
+                   {"algorithm", algorithm},
+                   {"settings", settings.to_json()},
+                   {"samples_per_pixel", request.samples_per_pixel},
+                   {"seed", request.seed}};
+  plan.key = hash_bytes(plan.identity.dump());
+  plan.folder = store / "references" / plan.key;
+  return plan;
+}
+
+// An exclusive flock(2) on STORE/references/<key>.lock, held while one process builds that
+// reference: tasks of a distributed run (or two local runs) that need the same reference at
+// once then build it once, the others wait and reuse it, and no two writers interleave the
+// EXR and provenance of one folder. flock works across the nodes of an NFS mount (the
+// Linux client maps it to NFS locks); Lustre needs the `flock` mount option.
+class BuildLock {
+ public:
+  explicit BuildLock(const fs::path& file) {
+    fs::create_directories(file.parent_path());
+    fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0)
+      throw std::runtime_error("cannot open the store lock " + file.string() + ": " +
+                               std::strerror(errno));
+    while (::flock(fd_, LOCK_EX) != 0) {
+      if (errno == EINTR) continue;
+      const int error = errno;
+      ::close(fd_);
+      throw std::runtime_error("cannot lock " + file.string() + ": " + std::strerror(error));
+    }
+  }
+  ~BuildLock() { ::close(fd_); }  // closing releases the lock
+  BuildLock(const BuildLock&) = delete;
+  BuildLock& operator=(const BuildLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 void write_provenance(Reference& ref) {
   ref.provenance["store_format"] = kStoreFormat;
   ref.provenance["exr_hash_xxh3"] = hash_file(ref.exr);
@@ -129,32 +195,35 @@ fs::path reference_store_folder(const std::optional<fs::path>& option) {
   throw InputError("--store", "", "no store folder: give --store DIR or set GIBENCH_STORE");
 }
 
-Reference obtain_reference(const ReferenceRequest& request, const fs::path& store) {
-  const Scene scene = load_scene_for_render(request.scene_file, request.resolution);
-  const std::string& algorithm = scene.metadata.reference_algorithm;
-  const AlgorithmEntry& entry = find_algorithm(algorithm);
-  const AlgorithmInfo info = entry.info();
-  const FeatureSet missing = required_features(scene).missing_from(info.supported);
-  if (!missing.empty())
-    throw InputError(request.scene_file.string(), "reference_algorithm",
-                     "the reference algorithm '" + algorithm +
-                         "' cannot sample this scene's light paths: it lacks " +
-                         join_feature_names(missing));
-  const Settings settings = Settings::resolve(info.settings, request.settings, algorithm);
+std::optional<Reference> find_stored_reference(const ReferenceRequest& request,
+                                               const fs::path& store) {
+  const ReferencePlan plan = plan_reference(request, store);
+  std::string reason;
+  return load_stored(plan.folder, plan.key, reason);
+}
 
-  const json identity = {{"scene_content_hash", scene_content_hash(scene)},
-                         {"algorithm", algorithm},
-                         {"settings", settings.to_json()},
-                         {"samples_per_pixel", request.samples_per_pixel},
-                         {"seed", request.seed}};
-  const std::string key = hash_bytes(identity.dump());
-  const fs::path folder = store / "references" / key;
+std::string reference_key(const ReferenceRequest& request, const fs::path& store) {
+  return plan_reference(request, store).key;
+}
+
+Reference obtain_reference(const ReferenceRequest& request, const fs::path& store) {
+  const ReferencePlan plan = plan_reference(request, store);
+  const std::string& algorithm = plan.algorithm;
+  const json& identity = plan.identity;
+  const std::string& key = plan.key;
+  const fs::path& folder = plan.folder;
 
   std::string reason;
   if (!request.force_rebuild) {
     if (auto stored = load_stored(folder, key, reason)) return std::move(*stored);
   } else {
     reason = "rebuild forced";
+  }
+  const BuildLock lock(store / "references" / (key + ".lock"));
+  // Whoever held the lock before us may have just built it.
+  if (!request.force_rebuild) {
+    std::string ignored;
+    if (auto stored = load_stored(folder, key, ignored)) return std::move(*stored);
   }
 
   RenderRequest render;

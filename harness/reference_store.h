@@ -43,7 +43,17 @@ std::filesystem::path reference_store_folder(const std::optional<std::filesystem
 
 // Reuses or renders the reference of a scene with its declared reference algorithm.
 // InputError when that algorithm does not exist or cannot sample the scene's light paths.
+// Processes building the same reference at once (the tasks of a distributed run) take turns
+// on a lock file beside its folder: it is built once, and the others reuse it.
 Reference obtain_reference(const ReferenceRequest& request, const std::filesystem::path& store);
+
+// The intact stored reference for `request`, or nothing when it would have to be built (same
+// InputErrors as obtain_reference). Loads the scene, renders nothing.
+std::optional<Reference> find_stored_reference(const ReferenceRequest& request,
+                                               const std::filesystem::path& store);
+
+// The store key of `request`'s reference (what identical references share).
+std::string reference_key(const ReferenceRequest& request, const std::filesystem::path& store);
 
 // Checks an EXR from another renderer against the scene's resolution (InputError naming
 // both sizes otherwise) and files it in the store with provenance "external".
