@@ -34,3 +34,15 @@ gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
+
+# Distributed runs (docs/distributed.md): the scripts `gibench slurm` writes and submits, with
+# a stand-in sbatch; then a real single-node Slurm on this machine, skipped (exit 77) where
+# slurm-wlm and munge are not installed (scripts/setup.sh --slurm).
+gibench_add_test(test_slurm test_slurm.cpp)
+target_link_libraries(test_slurm PRIVATE gibench_harness)
+add_test(NAME slurm_scripts COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_scripts_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_scripts PROPERTIES TIMEOUT 300)
+add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS slurm RUN_SERIAL TRUE)

@@ -26,6 +26,9 @@ fi
 
 work=$(mktemp -d /tmp/gibench-slurm.XXXXXX)
 chmod 755 "$work"
+# The shared output folder's name holds a space, a quote and a percent sign: the scripts must
+# quote every path (shell and #SBATCH lines) and escape Slurm's log file patterns.
+out="$work/out 100% it's"
 cleanup() {
   local status=$?
   # Daemons stop by the pid files they wrote (never by name: other Slurm or munge instances
@@ -43,7 +46,7 @@ cleanup() {
   done
   if [ "$status" -ne 0 ] && [ -d "$work" ]; then
     echo "slurm test failed (exit $status); daemon and job logs:"
-    tail -n 20 "$work"/*.log "$work"/out/slurm/logs/* 2>/dev/null || true
+    tail -n 20 "$work"/*.log "$out"/slurm/logs/* 2>/dev/null || true
   fi
   rm -rf "$work"
   echo "slurm test: $((SECONDS - start_seconds)) s"
@@ -151,26 +154,28 @@ wait_for_job() {  # JOB_ID: until slurmctld no longer lists it as pending or run
 }
 job_id() { python3 -c "import json,sys; print(json.load(open(sys.argv[1]))[sys.argv[2]])" "$@"; }
 
-"$gibench" slurm --config "$work/matrix.json" --out "$work/out" --store "$work/store" \
+"$gibench" slurm --config "$work/matrix.json" --out "$out" --store "$work/store" \
   --max-parallel 2 --submit >"$work/submit.log" 2>&1 ||
   fail "gibench slurm --submit failed: $(cat "$work/submit.log")"
 cat "$work/submit.log"
 grep -q "16 cells, 16 to run (0 committed), 2 references to build" "$work/submit.log" ||
   fail "unexpected plan"
-merge_job=$(job_id "$work/out/slurm/jobs.json" merge)
+merge_job=$(job_id "$out/slurm/jobs.json" merge)
 state=$(wait_for_job "$merge_job")
 [ "$state" = "JobState=COMPLETED" ] || fail "merge job ended $state"
 echo "merge job done after $((SECONDS - start_seconds)) s"
 for role in references cells; do
-  state=$(wait_for_job "$(job_id "$work/out/slurm/jobs.json" "$role")")
+  state=$(wait_for_job "$(job_id "$out/slurm/jobs.json" "$role")")
   [ "$state" = "JobState=COMPLETED" ] || fail "$role job ended $state"
 done
-[ "$(wc -l <"$work/out/slurm/manifest.txt")" -eq "$cells" ] || fail "manifest is not one line per cell"
+[ "$(wc -l <"$out/slurm/manifest.txt")" -eq "$cells" ] || fail "manifest is not one line per cell"
+[ -s "$out/slurm/logs/cells-$(job_id "$out/slurm/jobs.json" cells)_0.out" ] ||
+  fail "no log of cell task 0 in $out/slurm/logs"
 [ "$(find "$work/store/references" -name provenance.json | wc -l)" -eq 2 ] ||
   fail "the reference array did not build the two references"
 
 compare() {  # compares the merged distributed results with the local run
-  python3 - "$work/local" "$work/out" "$cells" <<'PY'
+  python3 - "$work/local" "$out" "$cells" <<'PY'
 import filecmp, json, os, struct, sys
 
 def exr_without_date(path):
@@ -218,17 +223,45 @@ compare || fail "the distributed results differ from the local run"
 # A task that died leaves no cell.json; re-submitting runs exactly the missing cells (here
 # one), skips the references already stored, and the merge gives the same results again.
 victim=$(python3 -c "import json,sys; print(json.load(open(sys.argv[1]))['cells'][5]['id'])" \
-  "$work/out/results.json")
-rm "$work/out/cells/$victim/cell.json"
-"$gibench" slurm --config "$work/matrix.json" --out "$work/out" --store "$work/store" \
+  "$out/results.json")
+rm "$out/cells/$victim/cell.json"
+"$gibench" slurm --config "$work/matrix.json" --out "$out" --store "$work/store" \
   --submit >"$work/resubmit.log" 2>&1 || fail "re-submission failed: $(cat "$work/resubmit.log")"
 cat "$work/resubmit.log"
 grep -q "16 cells, 1 to run (15 committed), 0 references to build" "$work/resubmit.log" ||
   fail "re-submission does not plan exactly the missing cell"
-grep -q "^#SBATCH --array=5$" "$work/out/slurm/cells.sbatch" || fail "cell array is not just task 5"
-[ ! -e "$work/out/slurm/references.sbatch" ] || fail "a stale references script was left"
-state=$(wait_for_job "$(job_id "$work/out/slurm/jobs.json" merge)")
+grep -q "^#SBATCH --array=5$" "$out/slurm/cells.sbatch" || fail "cell array is not just task 5"
+[ ! -e "$out/slurm/references.sbatch" ] || fail "a stale references script was left"
+state=$(wait_for_job "$(job_id "$out/slurm/jobs.json" merge)")
 [ "$state" = "JobState=COMPLETED" ] || fail "second merge job ended $state"
 compare || fail "the re-submitted run differs from the local run"
+
+# A task cancelled mid-cell (what preemption or a time limit does) commits nothing: the cell
+# has no cell.json, the merge job still runs and says the results are incomplete, and the next
+# plan lists the cell as missing. The reference is the one stored above, so no reference job.
+cat >"$work/long.json" <<JSON
+{"format": 1, "name": "slurm-cancel", "scenes": ["$scenes/furnace.json"],
+ "resolution": [16, 16], "algorithms": [{"name": "path"}],
+ "budgets": [{"samples": 100000000}], "seeds": [1], "reference": {"samples": 32}}
+JSON
+"$gibench" slurm --config "$work/long.json" --out "$work/long" --store "$work/store" --submit \
+  >"$work/long.log" 2>&1 || fail "submitting the long cell failed: $(cat "$work/long.log")"
+grep -q "1 cells, 1 to run (0 committed), 0 references to build" "$work/long.log" ||
+  fail "the long matrix should reuse the stored reference"
+long_cells=$(job_id "$work/long/slurm/jobs.json" cells)
+for _ in $(seq 1 100); do
+  scontrol show job "$long_cells" | grep -q "JobState=RUNNING" && break
+  sleep 0.2
+done
+sleep 1
+scancel "$long_cells"
+state=$(wait_for_job "$(job_id "$work/long/slurm/jobs.json" merge)")
+[ "$state" = "JobState=COMPLETED" ] || fail "merge after a cancelled cell ended $state"
+[ -z "$(find "$work/long/cells" -name cell.json 2>/dev/null)" ] || fail "a cancelled task left a cell.json"
+python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert not r['complete'] and r['cells_finished'] == 0" \
+  "$work/long/results.json" || fail "results of a cancelled run should say incomplete"
+"$gibench" slurm --config "$work/long.json" --out "$work/long" --store "$work/store" \
+  >"$work/long2.log" 2>&1 || fail "planning after the cancel failed"
+grep -q "1 cells, 1 to run (0 committed)" "$work/long2.log" || fail "the cancelled cell is not planned again"
 
 echo "slurm test passed"
