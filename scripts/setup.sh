@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package gibench needs to build, test and benchmark
-# (with --fuzz, also clang-14 and libFuzzer for scripts/fuzz.sh).
+# (with --fuzz, also clang-14 and libFuzzer for scripts/fuzz.sh; with --slurm, also Slurm
+# and munge for tests/slurm_test.sh, which starts its own single-node cluster).
 # Idempotent: packages already present are skipped, apt-get update runs only when something
 # is missing. Needs root (or sudo).
 set -euo pipefail
@@ -18,6 +19,9 @@ packages=(
 # scripts/fuzz.sh also needs clang and libFuzzer.
 if [[ "${1:-}" == "--fuzz" ]]; then
   packages+=(clang-14 libclang-rt-14-dev)
+fi
+if [[ "${1:-}" == "--slurm" ]]; then
+  packages+=(slurm-wlm munge)
 fi
 
 missing=()

@@ -2,21 +2,27 @@
 # Sets up, builds, checks formatting, and runs every test: the ctest suite (unit, analytic
 # and statistical tests, the command-line tests) in the Release build, then the same suite
 # built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize"),
-# then a 30-second libFuzzer smoke run of the scene loader (scripts/fuzz.sh).
+# then a 30-second libFuzzer smoke run of the scene loader (scripts/fuzz.sh). After the
+# Release suite, the distributed matrix runs against a real single-node Slurm started on this
+# machine (tests/slurm_test.sh, about 45 s; scripts/setup.sh --slurm installs Slurm and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
 bash scripts/check-format.sh
 
 echo "== tests (Release)"
-(cd build && ctest --output-on-failure --timeout 900 -j "$(nproc)")
+(cd build && ctest --output-on-failure --timeout 900 -j "$(nproc)" -LE slurm)
+
+echo "== distributed matrix on a single-node Slurm (tests/slurm_test.sh)"
+bash scripts/setup.sh --slurm
+(cd build && ctest --output-on-failure -L slurm)
 
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 cmake --preset sanitize
 cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)")
+(cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE slurm)
 
 echo "== fuzz smoke run (scene loader, 30 s)"
 bash scripts/fuzz.sh 30
