@@ -81,9 +81,11 @@ node=$(hostname -s)
 base_port=$((17000 + RANDOM % 2000))
 mkdir -p "$work/state" "$work/spool"
 export SLURM_CONF=$work/slurm.conf
+# One node, this machine, named as slurmd names itself (hostname -s) and reached over the
+# loopback address, so the test needs no resolvable host name; 2 CPUs, no cgroups.
 cat >"$SLURM_CONF" <<CONF
 ClusterName=gibench-test
-SlurmctldHost=$node
+SlurmctldHost=$node(127.0.0.1)
 SlurmUser=root
 SlurmdUser=root
 SlurmctldPort=$base_port
@@ -108,7 +110,7 @@ ReturnToService=2
 SchedulerType=sched/builtin
 MinJobAge=600
 SlurmdTimeout=60
-NodeName=$node CPUs=2 State=UNKNOWN
+NodeName=$node NodeAddr=127.0.0.1 CPUs=2 State=UNKNOWN
 PartitionName=test Nodes=$node Default=YES MaxTime=INFINITE State=UP
 CONF
 slurmctld -c -i
