@@ -72,6 +72,15 @@ int slurm_command(const SlurmCommandOptions& options) {
   run.config_copy = run.out / "matrix-config.json";
   run.threads_per_task = options.cpus_per_task;
   const fs::path slurm = run.out / "slurm";
+  // The manifests hold one command per line, so no path in them may break a line.
+  auto require_one_line = [](const std::string& option, const fs::path& path) {
+    if (path.string().find_first_of("\n\r") != std::string::npos)
+      throw InputError(option, path.string(), "a path in a manifest cannot hold a line break");
+  };
+  require_one_line("--out", run.out);
+  require_one_line("--store", run.store);
+  require_one_line("gibench", run.gibench_binary);
+  for (const fs::path& scene : config.scenes) require_one_line("scenes", scene);
 
   SbatchOptions sbatch;
   sbatch.job_name = job_name_for(config.name);

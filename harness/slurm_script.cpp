@@ -33,6 +33,15 @@ std::string sbatch_value(const std::string& option, const std::string& value) {
   return plain ? value : "\"" + value + "\"";
 }
 
+// Text for a comment line: a line break in a matrix name or path must not end the comment
+// and start a command.
+std::string one_line(const std::string& text) {
+  std::string out = text;
+  for (char& c : out)
+    if (static_cast<unsigned char>(c) < 0x20) c = '?';
+  return out;
+}
+
 // A log file pattern: '%' is Slurm's replacement character (%A job, %a task, %j job id), so
 // a literal one in the folder's name is doubled.
 std::string log_pattern(const fs::path& logs, const std::string& file_pattern) {
@@ -73,8 +82,8 @@ std::string array_job_script(const std::string& role, const std::string& what,
   std::string array = array_ranges(tasks);
   if (options.max_parallel) array += fmt::format("%{}", *options.max_parallel);
   std::string out = "#!/bin/bash\n";
-  out += fmt::format("# {}. Written by `gibench slurm` (docs/distributed.md).\n", what);
-  out += fmt::format("# Task i runs line i + 1 of {}.\n", manifest.string());
+  out += fmt::format("# {}. Written by `gibench slurm` (docs/distributed.md).\n", one_line(what));
+  out += fmt::format("# Task i runs line i + 1 of {}.\n", one_line(manifest.string()));
   out += common_header(role, options, true);
   out += fmt::format("#SBATCH --array={}\n", array);
   out += fmt::format("#SBATCH --output={}\n",
@@ -101,7 +110,7 @@ std::string merge_job_script(const fs::path& gibench_binary, const fs::path& out
                              const SbatchOptions& options) {
   std::string out = "#!/bin/bash\n";
   out += fmt::format("# Joins the cells of {} into its results.json. Written by `gibench slurm`.\n",
-                     out_folder.string());
+                     one_line(out_folder.string()));
   out += common_header("merge", options, false);
   out += fmt::format("#SBATCH --output={}\n",
                      sbatch_value("--out", log_pattern(options.logs, "merge-%j.out")));

@@ -55,6 +55,11 @@ expect_input_error "out not writable" "cannot create the folder" \
   slurm --config "$work/matrix.json" --out "$work/a-file/out"
 expect_input_error "partition with a quote" "#SBATCH" \
   slurm --config "$work/matrix.json" --out "$work/bad" --partition 'a"b'
+run slurm --config "$work/matrix.json" --out "$work/bad
+line"
+check "line break in --out: exit 2" [ "$status" -eq 2 ]
+check "line break in --out: says so" stderr_has "cannot hold a line break"
+check "line break in --out: writes nothing" [ ! -e "$work/bad" ]
 PATH=/nonexistent run slurm --config "$work/matrix.json" --out "$work/bad" --submit
 check "sbatch missing: exit 2" [ "$status" -eq 2 ]
 check "sbatch missing: says so" stderr_has "sbatch is not on PATH"
@@ -78,6 +83,12 @@ sed -i 's/"seeds": \[1, 2\]/"seeds": [3]/' "$work/other.json"
 run slurm --config "$work/other.json" --out "$work/farm"
 check "another configuration in the same folder: exit 2" [ "$status" -eq 2 ]
 check "another configuration: says so" stderr_has "different configuration"
+
+# A matrix name is free text: a line break in it stays inside the scripts' comments.
+sed 's/"name": "farm"/"name": "farm\\ntouch injected"/' "$work/matrix.json" >"$work/named.json"
+run slurm --config "$work/named.json" --out "$work/named" --store "$work/store"
+check "odd matrix name: exit 0" [ "$status" -eq 0 ]
+check "odd matrix name: no command from it" bash -c "! grep -h '^touch' '$work/named/slurm/'*.sbatch"
 
 # The manifest as a render farm's command list: references first, then every cell line, two
 # at a time into the one shared folder, then the merge.
