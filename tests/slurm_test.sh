@@ -2,9 +2,11 @@
 # `gibench slurm` against a real Slurm: starts munged, slurmctld and slurmd for one node (this
 # machine) with their state, spool, sockets and logs in a temporary folder, submits a tiny
 # matrix, waits for the merge job and compares the merged results with a local run of the
-# same matrix (same cells and statuses, bit-identical images). Then it kills one committed
-# cell, re-submits, and checks that only that cell ran again. The daemons it started are
-# stopped by their pid files on any exit, the temporary folder removed.
+# same matrix (same cells and statuses, bit-identical images). Then: a deleted cell.json is
+# the only cell a re-submission runs; a task cancelled mid-cell commits nothing; and with the
+# jobs submitted by hand (submit.sh), a failing reference task cancels its cells while the
+# merge still runs. The daemons it started are stopped by their pid files on any exit, the
+# temporary folder removed. About 50 s here.
 # Usage: slurm_test.sh PATH/TO/gibench SOURCE_DIR
 # Exit 77 (ctest SKIP_RETURN_CODE) when Slurm or munge is not installed
 # (scripts/setup.sh --slurm installs them); needs root, as the daemons run as root.
@@ -265,5 +267,22 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert not r['compl
 "$gibench" slurm --config "$work/long.json" --out "$work/long" --store "$work/store" \
   >"$work/long2.log" 2>&1 || fail "planning after the cancel failed"
 grep -q "1 cells, 1 to run (0 committed)" "$work/long2.log" || fail "the cancelled cell is not planned again"
+
+# Submitted by hand with submit.sh, and a reference task fails: the cells that depend on it
+# are cancelled rather than left pending, and the merge job still runs.
+sed 's/"samples": 32}/"samples": 8}/' "$work/long.json" >"$work/broken-ref.json"
+"$gibench" slurm --config "$work/broken-ref.json" --out "$work/broken" --store "$work/store" \
+  >"$work/broken.log" 2>&1 || fail "writing the scripts failed: $(cat "$work/broken.log")"
+echo "exit 3" >"$work/broken/slurm/references.txt"
+bash "$work/broken/slurm/submit.sh" >"$work/broken-submit.log" 2>&1 ||
+  fail "submit.sh failed: $(cat "$work/broken-submit.log")"
+read -r broken_refs broken_cells broken_merge < <(sed -n \
+  's/^submitted: references job \([0-9]*\), cells job \([0-9]*\), merge job \([0-9]*\)$/\1 \2 \3/p' \
+  "$work/broken-submit.log")
+[ -n "$broken_merge" ] || fail "submit.sh printed no job ids: $(cat "$work/broken-submit.log")"
+state=$(wait_for_job "$broken_merge")
+[ "$state" = "JobState=COMPLETED" ] || fail "merge after a failed reference ended $state"
+[ "$(wait_for_job "$broken_refs")" = "JobState=FAILED" ] || fail "the reference job did not fail"
+[ "$(wait_for_job "$broken_cells")" = "JobState=CANCELLED" ] || fail "the cells were not cancelled"
 
 echo "slurm test passed"
