@@ -102,8 +102,8 @@ int main(int argc, char** argv) {
   SlurmCommandOptions slurm_options;
   std::string slurm_store_text;
   size_t max_parallel = 0;
-  CLI::App* slurm =
-      app.add_subcommand("slurm", "Run a matrix on a Slurm cluster as job arrays (--submit)");
+  CLI::App* slurm = app.add_subcommand(
+      "slurm", "Write Slurm job arrays that run a matrix on a cluster; --submit submits them");
   slurm->add_option("--config", slurm_options.config, "Matrix configuration (JSON)")->required();
   slurm->add_option("--out", slurm_options.out, "Output folder on a shared file system")
       ->required();

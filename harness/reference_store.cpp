@@ -195,15 +195,10 @@ fs::path reference_store_folder(const std::optional<fs::path>& option) {
   throw InputError("--store", "", "no store folder: give --store DIR or set GIBENCH_STORE");
 }
 
-std::optional<Reference> find_stored_reference(const ReferenceRequest& request,
-                                               const fs::path& store) {
+ReferenceLookup look_up_reference(const ReferenceRequest& request, const fs::path& store) {
   const ReferencePlan plan = plan_reference(request, store);
   std::string reason;
-  return load_stored(plan.folder, plan.key, reason);
-}
-
-std::string reference_key(const ReferenceRequest& request, const fs::path& store) {
-  return plan_reference(request, store).key;
+  return {plan.key, load_stored(plan.folder, plan.key, reason)};
 }
 
 Reference obtain_reference(const ReferenceRequest& request, const fs::path& store) {

@@ -47,13 +47,15 @@ std::filesystem::path reference_store_folder(const std::optional<std::filesystem
 // on a lock file beside its folder: it is built once, and the others reuse it.
 Reference obtain_reference(const ReferenceRequest& request, const std::filesystem::path& store);
 
-// The intact stored reference for `request`, or nothing when it would have to be built (same
-// InputErrors as obtain_reference). Loads the scene, renders nothing.
-std::optional<Reference> find_stored_reference(const ReferenceRequest& request,
-                                               const std::filesystem::path& store);
-
-// The store key of `request`'s reference (what identical references share).
-std::string reference_key(const ReferenceRequest& request, const std::filesystem::path& store);
+// The store key of `request`'s reference (identical references share it) and the intact
+// stored reference, or nothing when it would have to be built. Same InputErrors as
+// obtain_reference; loads the scene, renders nothing.
+struct ReferenceLookup {
+  std::string key;
+  std::optional<Reference> stored;
+};
+ReferenceLookup look_up_reference(const ReferenceRequest& request,
+                                  const std::filesystem::path& store);
 
 // Checks an EXR from another renderer against the scene's resolution (InputError naming
 // both sizes otherwise) and files it in the store with provenance "external".

@@ -100,8 +100,8 @@ DistributedPlan plan_distributed_run(const MatrixConfig& config, const Distribut
     if (!scene_needs_reference(config, scene, missing)) continue;
     const ReferenceRequest request = matrix_reference_request(config, scene, run.threads_per_task);
     try {
-      if (find_stored_reference(request, run.store)) continue;
-      if (!planned_keys.insert(reference_key(request, run.store)).second) continue;
+      const ReferenceLookup lookup = look_up_reference(request, run.store);
+      if (lookup.stored || !planned_keys.insert(lookup.key).second) continue;
       plan.reference_commands.push_back(reference_command(run, request));
     } catch (const std::exception& e) {
       plan.notes.push_back(fmt::format("no reference task for {} (its cells will fail): {}",

@@ -84,6 +84,13 @@ run slurm --config "$work/other.json" --out "$work/farm"
 check "another configuration in the same folder: exit 2" [ "$status" -eq 2 ]
 check "another configuration: says so" stderr_has "different configuration"
 
+# Two scene files with the same content share one store key: one reference task for both.
+cp "$scenes/furnace.json" "$work/furnace-copy.json"
+sed "s|\"$scenes/cornell-box.json\"|\"$work/furnace-copy.json\"|" "$work/matrix.json" >"$work/twins.json"
+run slurm --config "$work/twins.json" --out "$work/twins" --store "$work/store"
+check "identical references are planned once" stdout_has "$cells cells, $cells to run (0 committed), 1 references to build"
+check "identical references: both scenes load" [ ! -s "$work/stderr" ]
+
 # A matrix name is free text: a line break in it stays inside the scripts' comments.
 sed 's/"name": "farm"/"name": "farm\\ntouch injected"/' "$work/matrix.json" >"$work/named.json"
 run slurm --config "$work/named.json" --out "$work/named" --store "$work/store"
