@@ -1,5 +1,8 @@
 #include "algorithms/photon/sppm.h"
 
+#include <tbb/parallel_for.h>
+
+#include <memory>
 #include <mutex>
 
 #include "algorithms/photon/photon_map.h"
@@ -58,6 +61,29 @@ void StochasticProgressivePhotonMapper::prepare(const SceneView& view, const Set
   peak_map_bytes_ = 0;
 }
 
+namespace {
+
+// nanoflann builds a kd-tree on one thread; one tree per pass made that build a serial fifth
+// of the pass and held two threads to about 1.6× the speed of one. So a pass's photons go
+// into kMapChunks maps built in parallel, and the fixed-radius gather visits all of them:
+// exactly the photons one map would give. The count is fixed rather than the thread count,
+// so an image stays bit-identical for any number of threads.
+constexpr size_t kMapChunks = 4;
+
+std::vector<std::unique_ptr<PhotonMap>> build_chunked_maps(const std::vector<Photon>& photons) {
+  std::vector<std::unique_ptr<PhotonMap>> maps(kMapChunks);
+  tbb::parallel_for(size_t{0}, kMapChunks, [&](size_t c) {
+    const size_t begin = photons.size() * c / kMapChunks;
+    const size_t end = photons.size() * (c + 1) / kMapChunks;
+    maps[c] = std::make_unique<PhotonMap>(
+        std::vector<Photon>(photons.begin() + static_cast<std::ptrdiff_t>(begin),
+                            photons.begin() + static_cast<std::ptrdiff_t>(end)));
+  });
+  return maps;
+}
+
+}  // namespace
+
 void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   const uint64_t pass = passes_done_;
   const Camera& camera = *camera_;
@@ -94,8 +120,10 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   photon_rays_ += traced.rays;
   photons_emitted_ += traced.emitted;
   photons_stored_ += traced.photons.size();
-  const PhotonMap map(std::move(traced.photons));
-  peak_map_bytes_ = std::max(peak_map_bytes_, map.bytes());
+  const std::vector<std::unique_ptr<PhotonMap>> maps = build_chunked_maps(traced.photons);
+  size_t map_bytes = 0;
+  for (const auto& map : maps) map_bytes += map->bytes();
+  peak_map_bytes_ = std::max(peak_map_bytes_, map_bytes);
 
   // 3. Gather and shrink (sppm.h: N' = N + αM, r' = r sqrt(N'/(N + M)), τ' = (τ + Φ) r'²/r²).
   for_each_tile(width, height, [&](const Tile& tile) {
@@ -108,11 +136,13 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
         Color flux(0.0f);
         uint64_t count = 0;
         if (vp.found) {
-          map.for_each_within(vp.hit.position, state.radius, [&](const Photon& photon, float) {
-            flux += photon_reflection_weight(vp.hit, vp.wo, photon.incident_direction()) *
-                    photon.flux();
-            ++count;
-          });
+          for (const auto& map : maps) {
+            map->for_each_within(vp.hit.position, state.radius, [&](const Photon& photon, float) {
+              flux += photon_reflection_weight(vp.hit, vp.wo, photon.incident_direction()) *
+                      photon.flux();
+              ++count;
+            });
+          }
           flux *= vp.throughput;
         }
         const Color direct = pass_direct[pixel];
