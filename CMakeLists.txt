@@ -61,6 +61,7 @@ add_custom_target(gibench_version_header
 
 add_subdirectory(common)
 add_subdirectory(algorithms)
+add_subdirectory(reports)
 add_subdirectory(harness)
 
 if(GIBENCH_BUILD_TESTS)

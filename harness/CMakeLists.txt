@@ -9,8 +9,9 @@ add_library(gibench_harness STATIC
   matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp
+  report_command.cpp
 )
-target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
+target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common gibench_reports
                       PRIVATE gibench_warnings)
 
 add_executable(gibench main.cpp)

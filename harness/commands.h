@@ -37,6 +37,11 @@ int matrix_command(const std::optional<std::filesystem::path>& config_file,
 int merge_command(const std::vector<std::filesystem::path>& shards,
                   const std::filesystem::path& out);
 
+// `gibench report DIR [-o FILE]`: the HTML report of a matrix output folder (default
+// DIR/report.html).
+int report_command(const std::filesystem::path& folder,
+                   const std::optional<std::filesystem::path>& output);
+
 // `gibench algorithms [--json]`
 int algorithms_command(bool as_json);
 

@@ -93,6 +93,12 @@ int main(int argc, char** argv) {
   merge->add_option("shards", merge_inputs, "Shard output folders")->required();
   merge->add_option("--out", merge_out, "Merged output folder")->required();
 
+  std::string report_folder, report_output;
+  CLI::App* report = app.add_subcommand(
+      "report", "Write the HTML report of a matrix output folder (default DIR/report.html)");
+  report->add_option("dir", report_folder, "Matrix output folder (holds results.json)")->required();
+  report->add_option("-o,--output", report_output, "Report file (default DIR/report.html)");
+
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
   algorithms->add_flag("--json", as_json, "Print JSON");
@@ -147,6 +153,11 @@ int main(int argc, char** argv) {
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
       return merge_command(shards, merge_out);
+    }
+    if (*report) {
+      std::optional<std::filesystem::path> report_file;
+      if (!report_output.empty()) report_file = report_output;
+      return report_command(report_folder, report_file);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

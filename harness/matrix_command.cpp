@@ -2,8 +2,27 @@
 
 #include "harness/commands.h"
 #include "harness/matrix_runner.h"
+#include "reports/report_writer.h"
 
 namespace gibench {
+
+namespace {
+
+// The report of a finished run. Its failure is the run's failure (exit 1), but it comes
+// after results.json is complete, so `gibench report` can retry it.
+bool write_matrix_report(const std::filesystem::path& out) {
+  try {
+    const ReportResult report = write_report(out);
+    std::printf("report: %.1f MB -> %s\n", static_cast<double>(report.bytes) / 1e6,
+                report.file.string().c_str());
+    return true;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gibench: the report failed: %s\n", e.what());
+    return false;
+  }
+}
+
+}  // namespace
 
 int matrix_command(const std::optional<std::filesystem::path>& config_file,
                    const std::filesystem::path& scenes_folder, const MatrixOptions& options) {
@@ -14,7 +33,8 @@ int matrix_command(const std::optional<std::filesystem::path>& config_file,
               config.name.c_str(), summary.cells_in_run, summary.cells_computed,
               summary.cells_not_applicable, summary.cells_failed,
               (options.out / "results.json").string().c_str());
-  return summary.cells_failed > 0 ? 1 : 0;
+  const bool report_ok = write_matrix_report(options.out);
+  return summary.cells_failed > 0 || !report_ok ? 1 : 0;
 }
 
 int merge_command(const std::vector<std::filesystem::path>& shards,
@@ -22,7 +42,7 @@ int merge_command(const std::vector<std::filesystem::path>& shards,
   merge_matrix_outputs(shards, out);
   std::printf("merged %zu shard folders -> %s\n", shards.size(),
               (out / "results.json").string().c_str());
-  return 0;
+  return write_matrix_report(out) ? 0 : 1;
 }
 
 }  // namespace gibench

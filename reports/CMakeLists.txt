@@ -1,0 +1,29 @@
+# gibench_reports: the HTML report. It reads only results files (results.json, cell records,
+# images, the references they name) and links gibench_common for JSON and image reading —
+# never an algorithm (DESIGN.md).
+set(report_asset_files ${CMAKE_CURRENT_SOURCE_DIR}/assets/report.js
+                       ${CMAKE_CURRENT_SOURCE_DIR}/assets/report.css)
+set(report_asset_names report_js report_css)
+set(report_assets_header ${PROJECT_BINARY_DIR}/generated/reports/report_assets.h)
+add_custom_command(
+  OUTPUT ${report_assets_header}
+  COMMAND ${CMAKE_COMMAND} "-DASSETS=${report_asset_files}" "-DNAMES=${report_asset_names}"
+          -DOUTPUT=${report_assets_header}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_text_assets.cmake
+  DEPENDS ${report_asset_files} ${PROJECT_SOURCE_DIR}/cmake/embed_text_assets.cmake
+  COMMENT "Embedding the report's JavaScript and CSS"
+  VERBATIM)
+
+add_library(gibench_reports STATIC
+  base64.cpp
+  convergence.cpp
+  half_float.cpp
+  html_escape.cpp
+  report_data.cpp
+  report_html.cpp
+  report_tables.cpp
+  report_writer.cpp
+  ${report_assets_header}
+)
+target_link_libraries(gibench_reports PUBLIC gibench_common PRIVATE gibench_warnings)
+add_dependencies(gibench_reports gibench_version_header)
