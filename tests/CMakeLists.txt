@@ -34,3 +34,10 @@ gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
+gibench_add_test(test_report test_report.cpp)
+target_link_libraries(test_report PRIVATE gibench_reports gibench_harness)
+
+# The report's page in a real browser (Debian's chromium; skipped, exit 77, without it).
+add_test(NAME browser_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/artefacts)
+set_tests_properties(browser_report PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
