@@ -688,10 +688,25 @@
       check('canvas ' + i + ' (' + canvas.className + ') is drawn', drawn > 0,
             drawn + ' of ' + canvas.width * canvas.height + ' pixels drawn');
     });
-    check('every scene with a reference has a viewer',
-          viewers.length === data.scenes.filter((s) => s.reference.rgb).length,
-          viewers.length + ' viewers');
-    const viewer = viewers[0];
+    check('the page data parsed', data !== null);
+    if (data) {
+      check('every scene with a reference has a viewer',
+            viewers.length === data.scenes.filter((s) => s.reference.rgb).length,
+            viewers.length + ' viewers');
+    }
+    // Drive the viewer whose reference shows the most structure: in a uniform image (a
+    // white furnace) switching images or exposure may rightly change no pixel.
+    let viewer = null, most = -1;
+    for (const v of viewers) {
+      const d = pixelsOf(v.view);
+      const seen = new Set();
+      for (let i = 0; i < d.length; i += 4) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+      if (seen.size > most) {
+        most = seen.size;
+        viewer = v;
+      }
+    }
+    if (viewer) check('driving the viewer of ' + viewer.scene.key, true, most + ' colours');
     if (viewer) {
       const send = (target, event) => target.dispatchEvent(event);
       viewer.root.dispatchEvent(new Event('pointerdown', {bubbles: true}));

@@ -1,0 +1,162 @@
+#!/usr/bin/env bash
+# The HTML report end to end: `gibench matrix` writes it, `gibench report` rewrites it
+# elsewhere and refuses bad input with exit 2, every results string is escaped and nothing
+# points outside the page; then Debian's headless Chromium opens it from file:// with
+# #selftest, which drives the viewer with real DOM events and checks every canvas, and a
+# deliberately broken copy must fail that self-test. A screenshot is kept as an artefact.
+# Usage: browser_test.sh PATH/TO/gibench SOURCE_DIR ARTEFACT_DIR
+# Exit 0 pass, 1 fail, 77 (ctest SKIP_RETURN_CODE) when chromium is not installed.
+set -uo pipefail
+gibench=$1
+source_dir=$(cd "$2" && pwd)
+artefacts=$3
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+run() {
+  "$gibench" "$@" >"$work/stdout" 2>"$work/stderr"
+  status=$?
+}
+stderr_has() { grep -qF -- "$1" "$work/stderr"; }
+contains() { grep -qF -- "$2" <<<"$1"; }  # contains TEXT NEEDLE
+lacks() { ! grep -qF -- "$2" <<<"$1"; }
+
+# A tiny matrix whose matrix name and scene name are script injections; cornell-spheres has
+# mirror and glass, so radiosity's cells there are not applicable, with reasons.
+injection='<script>alert(1)</script>'
+escaped='&lt;script&gt;alert(1)&lt;/script&gt;'
+sed "s|\"name\": \"furnace\"|\"name\": \"$injection\"|" "$source_dir/scenes/furnace.json" \
+  >"$work/furnace-renamed.json"
+cat >"$work/matrix.json" <<EOF
+{
+  "format": 1,
+  "name": "$injection",
+  "scenes": ["furnace-renamed.json", "$source_dir/scenes/cornell-spheres.json"],
+  "resolution": [16, 16],
+  "algorithms": [{"name": "path"}, {"name": "whitted"}, {"name": "radiosity", "settings": {"patches": 16}}],
+  "budgets": [{"samples": 2}, {"samples": 8}, {"seconds": 0.02}],
+  "seeds": [1, 2],
+  "reference": {"samples": 32, "seed": 0}
+}
+EOF
+run matrix --config "$work/matrix.json" --out "$work/m" --store "$work/store" --threads 2
+check "matrix exits 0" [ "$status" -eq 0 ]
+report=$work/m/report.html
+check "matrix writes report.html" [ -s "$report" ]
+check "matrix reports the report" grep -qF "report.html" "$work/stdout"
+check "reference EXR beside the report" [ -s "$work/m/report-files/scene0-furnace-renamed/reference.exr" ]
+
+run report "$work/m" -o "$work/elsewhere/r.html"
+check "report -o exits 0" [ "$status" -eq 0 ]
+check "report -o writes the file" [ -s "$work/elsewhere/r.html" ]
+check "report -o copies the references" [ -s "$work/elsewhere/report-files/scene1-cornell-spheres/reference.exr" ]
+
+# Bad input: exit 2 and a message naming the problem.
+run report "$work/absent"
+check "missing folder exits 2" [ "$status" -eq 2 ]
+check "missing folder is named" stderr_has "$work/absent: is not a folder"
+mkdir -p "$work/empty"
+run report "$work/empty"
+check "no results.json exits 2" [ "$status" -eq 2 ]
+check "no results.json is named" stderr_has "results.json: is missing"
+mkdir -p "$work/bad"
+printf '{\n  "schema_version": 1,\n  "machine": [\n}\n' >"$work/bad/results.json"
+run report "$work/bad"
+check "malformed results.json exits 2" [ "$status" -eq 2 ]
+check "malformed results.json names line:column" stderr_has "results.json: 4:1"
+python3 - "$work/m/results.json" "$work/bad/results.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["cells"][1]["seed"] = "one"
+json.dump(r, open(sys.argv[2], "w"))
+PY
+run report "$work/bad"
+check "wrong type exits 2" [ "$status" -eq 2 ]
+check "wrong type names the JSON path" stderr_has "results.json: cells[1].seed"
+run report
+check "report without DIR exits 2" [ "$status" -eq 2 ]
+
+# Escaped everywhere, offline by construction.
+check "no raw injection in the page" bash -c "! grep -qF '$injection' '$report'"
+check "injection shown escaped" grep -qF "$escaped" "$report"
+check "no http:// or https:// in the page" bash -c "! grep -qE 'https?://' '$report'"
+check "not-applicable reason shown" grep -qF "cannot model" "$report"
+
+chromium_bin=$(command -v chromium || true)
+if [ -z "$chromium_bin" ]; then
+  echo "browser test: $passed passed, $failed failed (without the browser part)"
+  if [ "$failed" -gt 0 ]; then exit 1; fi
+  echo "SKIP: chromium is not installed (scripts/setup.sh installs Debian's chromium)"
+  exit 77
+fi
+
+# Headless flags from ENVIRONMENT.md: no sandbox as root, and no background networking.
+browser() {
+  local profile
+  profile=$(mktemp -d -p "$work")
+  timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --disable-quic \
+    --no-first-run --disable-background-networking --disable-component-update --disable-sync \
+    --user-data-dir="$profile" "$@" 2>>"$work/chromium.log"
+}
+verdict() {  # verdict FILE: the self-test's line from the dumped DOM
+  browser --dump-dom "file://$1#selftest" | grep -o '<pre id="selftest-result">SELFTEST [^<]*'
+}
+
+result=$(verdict "$report")
+if echo "$result" | grep -q 'SELFTEST PASS'; then
+  passed=$((passed + 1))
+else
+  failed=$((failed + 1))
+  echo "FAIL: the page's self-test in Chromium"
+  echo "${result:-no verdict in the DOM (the script did not run to the end)}" |
+    sed 's/^<pre id="selftest-result">SELFTEST [A-Z]* //' | python3 -c '
+import json, sys
+text = sys.stdin.read().replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"")
+try:
+    for c in json.loads(text).get("checks", []):
+        if not c["ok"]: print("  failed check:", c["name"], c["detail"])
+except ValueError:
+    print("  ", text[:2000])'
+fi
+result=$(verdict "$work/elsewhere/r.html")
+check "self-test passes for the report written elsewhere" contains "$result" "SELFTEST PASS"
+
+# The self-test must catch a broken page: a copy whose exposure control does nothing.
+handler='this.setExposure(Number(this.exposureInput.value));'
+check "the exposure handler is where the negative check expects it" grep -qF "$handler" "$report"
+sed "s|$handler|void 0;|" "$report" >"$work/m/broken-exposure.html"
+result=$(verdict "$work/m/broken-exposure.html")
+check "self-test fails with a broken exposure handler" contains "$result" "SELFTEST FAIL"
+check "…naming the exposure check" contains "$result" '"name":"exposure input changes the image","ok":false'
+check "…and only the exposure checks" lacks "$result" '"name":"key 2 changes the image","ok":false'
+# …a page whose start-up throws (caught: the verdict names the error)…
+check "the start-up is where the negative check expects it" grep -qF "data = JSON.parse(" "$report"
+sed 's|data = JSON.parse(|data = undefinedName(|' "$report" >"$work/m/broken-start.html"
+result=$(verdict "$work/m/broken-start.html")
+check "self-test fails when start-up throws" contains "$result" '"name":"no script errors","ok":false'
+check "…naming the error" contains "$result" "undefinedName"
+# …and a page whose script does not even parse (no verdict at all).
+sed "s|'use strict';|'use strict'; }}}|" "$report" >"$work/m/broken-syntax.html"
+result=$(verdict "$work/m/broken-syntax.html")
+check "no verdict when the script does not parse" lacks "$result" "SELFTEST PASS"
+
+mkdir -p "$artefacts"
+rm -f "$artefacts/report.png"
+browser --screenshot="$artefacts/report.png" --window-size=1400,2600 "file://$report" >/dev/null
+check "screenshot saved" [ -s "$artefacts/report.png" ]
+cp "$report" "$artefacts/report.html"
+
+echo "browser test: $passed passed, $failed failed (screenshot: $artefacts/report.png)"
+[ "$failed" -eq 0 ]
