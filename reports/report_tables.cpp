@@ -28,6 +28,14 @@ std::string header_row(std::initializer_list<const char*> names) {
   return out + "</tr>";
 }
 
+// A JSON value as table text: strings as they are, anything else as compact JSON (invalid
+// UTF-8 replaced rather than thrown on: a report must not fail on a machine string).
+std::string json_text(const json& value) {
+  if (value.is_string()) return value.get<std::string>();
+  if (value.is_null()) return kMissing;
+  return value.dump(-1, ' ', false, json::error_handler_t::replace);
+}
+
 double json_number(const json& object, const char* key) {
   if (!object.is_object()) return std::nan("");
   const auto it = object.find(key);
@@ -148,7 +156,8 @@ std::string cost_table(const ReportData& data, size_t scene_index) {
   const double floor = data.scenes[scene_index].reference.noise_floor_rel_mse;
   std::string out =
       "<table class=\"costs\"><caption>Cost and counters per variant and budget (means over "
-      "the seeds that ran; process peak RSS is the whole process's high-water mark)</caption>" +
+      "the seeds that ran, errors over the ok ones; process peak RSS is the whole process's "
+      "high-water mark)</caption>" +
       header_row({"variant", "budget", "ok / cells", "passes", "prepare", "render", "prepare share",
                   "rays", "rays / s", "algorithm memory", "process peak RSS", "NaN/Inf samples",
                   "final relMSE", "min – max", "SSIM"});
@@ -173,6 +182,8 @@ std::string cost_table(const ReportData& data, size_t scene_index) {
           peak_rss = std::isfinite(peak_rss) ? std::max(peak_rss, *cell->process_peak_rss_bytes)
                                              : *cell->process_peak_rss_bytes;
         nonfinite += static_cast<double>(cell->nonfinite_samples);
+        // Errors of ok cells only, as the rankings: a failed cell's image is not a result.
+        if (cell->status != "ok") continue;
         error.add(json_number(cell->final_metrics, "rel_mse"));
         const double s = json_number(cell->final_metrics, "ssim");
         if (std::isfinite(s)) ssim.add(s);
@@ -232,9 +243,7 @@ std::string reference_table(const ReportData& data, size_t scene_index) {
   auto row = [](const char* name, const std::string& value) {
     return std::string("<tr><th>") + name + "</th><td>" + escape_html(value) + "</td></tr>";
   };
-  auto text = [](const json& v) {
-    return v.is_string() ? v.get<std::string>() : v.is_null() ? std::string(kMissing) : v.dump();
-  };
+  const auto text = json_text;
   auto at = [&](std::initializer_list<const char*> path) -> json {
     const json* v = &p;
     for (const char* key : path) {
@@ -335,11 +344,10 @@ std::string machine_table(const ReportData& data) {
   for (const auto& [key, value] : data.machine.items()) {
     if (value.is_object()) {
       for (const auto& [inner, v] : value.items())
-        out += "<tr><th>" + escape_html(key + " / " + inner) + "</th>" +
-               cell_text(v.is_string() ? v.get<std::string>() : v.dump()) + "</tr>";
+        out += "<tr><th>" + escape_html(key + " / " + inner) + "</th>" + cell_text(json_text(v)) +
+               "</tr>";
     } else {
-      out += "<tr><th>" + escape_html(key) + "</th>" +
-             cell_text(value.is_string() ? value.get<std::string>() : value.dump()) + "</tr>";
+      out += "<tr><th>" + escape_html(key) + "</th>" + cell_text(json_text(value)) + "</tr>";
     }
   }
   return out + "</table>";

@@ -13,6 +13,7 @@ packages=(
   libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev
   clang-format
+  chromium  # headless, for the report's browser test (tests/browser_test.sh)
 )
 
 # scripts/fuzz.sh also needs clang and libFuzzer.
