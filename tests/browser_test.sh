@@ -140,7 +140,7 @@ sed "s|$handler|void 0;|" "$report" >"$work/m/broken-exposure.html"
 result=$(verdict "$work/m/broken-exposure.html")
 check "self-test fails with a broken exposure handler" contains "$result" "SELFTEST FAIL"
 check "…naming the exposure check" contains "$result" '"name":"exposure input changes the image","ok":false'
-check "…and only the exposure checks" lacks "$result" '"name":"key 2 changes the image","ok":false'
+check "…and only the exposure checks" lacks "$result" '"name":"the key changes the image","ok":false'
 # …a page whose start-up throws (caught: the verdict names the error)…
 check "the start-up is where the negative check expects it" grep -qF "data = JSON.parse(" "$report"
 sed 's|data = JSON.parse(|data = undefinedName(|' "$report" >"$work/m/broken-start.html"

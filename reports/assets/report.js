@@ -694,33 +694,40 @@
             viewers.length === data.scenes.filter((s) => s.reference.rgb).length,
             viewers.length + ' viewers');
     }
-    // Drive the viewer whose reference shows the most structure: in a uniform image (a
-    // white furnace) switching images or exposure may rightly change no pixel.
-    let viewer = null, most = -1;
+    // Drive the viewer whose reference shows the most structure among those with an
+    // algorithm's image: in a uniform image (a white furnace) switching images or exposure
+    // may rightly change no pixel, and a not-applicable image does not respond to exposure.
+    const firstImage = (v) => v.buttons.findIndex((b, k) => k > 0 && v.entry(k).rgb);
+    let viewer = null, best = -1;
     for (const v of viewers) {
       const d = pixelsOf(v.view);
       const seen = new Set();
       for (let i = 0; i < d.length; i += 4) seen.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
-      if (seen.size > most) {
-        most = seen.size;
+      const score = (firstImage(v) > 0 ? 1e9 : 0) + seen.size;
+      if (score > best) {
+        best = score;
         viewer = v;
       }
     }
-    if (viewer) check('driving the viewer of ' + viewer.scene.key, true, most + ' colours');
-    if (viewer) {
+    check('a viewer with an algorithm image to drive', viewer && firstImage(viewer) > 0,
+          viewer ? viewer.scene.key + ', image ' + firstImage(viewer) : 'no viewer');
+    if (viewer && firstImage(viewer) > 0) {
+      const shown = firstImage(viewer);
       const send = (target, event) => target.dispatchEvent(event);
       viewer.root.dispatchEvent(new Event('pointerdown', {bubbles: true}));
       let before = fingerprint(viewer.view);
-      send(document.body, new KeyboardEvent('keydown', {key: '2', bubbles: true}));
-      check('key 2 selects the first algorithm', viewer.selected === 1, 'selected ' + viewer.selected);
-      check('key 2 changes the image', fingerprint(viewer.view) !== before);
+      const key = String(Math.min(shown + 1, 9));
+      send(document.body, new KeyboardEvent('keydown', {key, bubbles: true}));
+      check('key ' + key + ' selects ' + viewer.entry(shown).label,
+            viewer.selected === Number(key) - 1, 'selected ' + viewer.selected);
+      check('the key changes the image', fingerprint(viewer.view) !== before);
 
       before = fingerprint(viewer.view);
       send(viewer.buttons[0], new MouseEvent('click', {bubbles: true}));
       check('clicking the reference button selects it', viewer.selected === 0);
       check('clicking changes the image', fingerprint(viewer.view) !== before);
 
-      send(viewer.buttons[1], new MouseEvent('click', {bubbles: true}));
+      send(viewer.buttons[shown], new MouseEvent('click', {bubbles: true}));
       before = fingerprint(viewer.view);
       const errorBefore = fingerprint(viewer.error);
       viewer.exposureInput.value = '2';
