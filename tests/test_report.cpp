@@ -16,6 +16,7 @@
 #include "reports/half_float.h"
 #include "reports/html_escape.h"
 #include "reports/report_html.h"
+#include "reports/report_tables.h"
 #include "reports/report_writer.h"
 
 namespace gibench {
@@ -285,6 +286,47 @@ TEST_F(ReportFolderTest, MinimalResultsLoadWithTheReferenceMissingNoted) {
   EXPECT_NE(html.find("Reference unavailable"), std::string::npos);
   EXPECT_NE(html.find("cannot model &lt;b&gt;"), std::string::npos);
   EXPECT_EQ(html.find("cannot model <b>"), std::string::npos);
+}
+
+TEST(ReportTables, NumberFormats) {
+  EXPECT_EQ(format_number(0.012345), "0.0123");
+  EXPECT_EQ(format_number(std::nan("")), "—");
+  EXPECT_EQ(format_seconds(2.5e-6), "2.5 µs");
+  EXPECT_EQ(format_seconds(0.0315), "31.5 ms");
+  EXPECT_EQ(format_seconds(12.0), "12 s");
+  EXPECT_EQ(format_bytes(512), "512 B");
+  EXPECT_EQ(format_bytes(3.5 * 1024 * 1024), "3.5 MiB");
+}
+
+// Rankings follow `derived`, and an error below the reference's noise floor is marked as
+// such; a variant that never ran shows its reason in the cost table.
+TEST(ReportTables, RankingsMarkTheNoiseFloorAndCostsNameReasons) {
+  ReportData data;
+  data.budgets = {{"1s", true, {{"seconds", 1}}}};
+  data.variants = {"fast", "slow", "never"};
+  ReportScene scene;
+  scene.reference.noise_floor_rel_mse = 0.01;
+  scene.derived = {{"equal_time",
+                    {{"1s",
+                      {{{"label", "fast"}, {"mean_rel_mse", 0.005}},
+                       {{"label", "slow"}, {"mean_rel_mse", 0.2}}}}}}};
+  scene.cells = {0};
+  data.scenes.push_back(scene);
+  ReportCell never;
+  never.label = "never";
+  never.status = "not_applicable";
+  never.reason = "'never' cannot model area_light";
+  data.cells = {never};
+  const std::string rankings = ranking_tables(data, 0);
+  EXPECT_NE(rankings.find("Equal time: 1s"), std::string::npos);
+  const size_t fast = rankings.find("fast"), slow = rankings.find("slow");
+  ASSERT_NE(fast, std::string::npos);
+  EXPECT_LT(fast, slow);
+  EXPECT_EQ(count_of(rankings, "≤ floor"), 1u);  // 0.005 < 0.01; 0.2 is not
+  const std::string costs = cost_table(data, 0);
+  EXPECT_NE(costs.find("not applicable: &#39;never&#39; cannot model area_light"),
+            std::string::npos);
+  EXPECT_NE(unfinished_cells_table(data, 0).find("cannot model area_light"), std::string::npos);
 }
 
 // Every string that comes from a results file (matrix name, scene name, labels, settings,

@@ -525,6 +525,9 @@
     ctx.fillText(spec.yLabel, 0, 0);
     ctx.restore();
 
+    // Where each point landed, for the readout under the plot.
+    const positions = [];
+    canvas.plotPoints = positions;
     ctx.save();
     ctx.beginPath();
     ctx.rect(margin.left, margin.top, w - margin.left - margin.right, h - margin.top - margin.bottom);
@@ -559,6 +562,7 @@
         ctx.stroke();
       }
       for (const p of points) {
+        if (p.info) positions.push({x: px(p.x), y: py(p.y), info: p.info});
         ctx.beginPath();
         ctx.arc(px(p.x), py(p.y), 3.5, 0, 2 * Math.PI);
         // Hollow: below the reference's noise floor, so not a measured error.
@@ -604,15 +608,41 @@
     ctx.restore();
   }
 
+  // Hovering a plot names the nearest point's values below it (within 12 pixels).
+  function attachReadout(canvas) {
+    const readout = element('div', {class: 'readout'}, 'hover a point for its values');
+    canvas.insertAdjacentElement('afterend', readout);
+    canvas.addEventListener('mousemove', (event) => {
+      const box = canvas.getBoundingClientRect();
+      const x = (event.clientX - box.left) * canvas.width / box.width;
+      const y = (event.clientY - box.top) * canvas.height / box.height;
+      let best = null, distance = 144;
+      for (const p of canvas.plotPoints || []) {
+        const d = (p.x - x) * (p.x - x) + (p.y - y) * (p.y - y);
+        if (d < distance) {
+          distance = d;
+          best = p;
+        }
+      }
+      if (best) readout.textContent = best.info;
+    });
+  }
+
   function drawPlot(canvas, scene) {
     const kind = canvas.dataset.plot;
     const colour = (v) => scene.variants[v].colour;
+    const label = (v) => scene.variants[v].label;
+    const floorNote = (below) => below ? ' (below the reference noise floor)' : '';
     const floorLine = [{y: scene.noise_floor}];
     if (kind === 'samples' || kind === 'time') {
       const series = scene.convergence.map((curve) => ({
         colour: colour(curve.variant), joined: true, band: true,
-        points: curve.points.map((p) => ({x: kind === 'samples' ? p[0] : p[1], y: p[2],
-                                          lo: p[3], hi: p[4], hollow: p[5]})),
+        points: curve.points.map((p) => ({
+          x: kind === 'samples' ? p[0] : p[1], y: p[2], lo: p[3], hi: p[4], hollow: p[5],
+          info: label(curve.variant) + ': ' + p[0] + ' passes, ' + formatNumber(p[1]) +
+                ' s render, relMSE ' + formatNumber(p[2]) + ' (seeds ' + formatNumber(p[3]) +
+                ' – ' + formatNumber(p[4]) + ')' + floorNote(p[5]),
+        })),
       }));
       logLogPlot(canvas, {series, lines: floorLine, xLabel: kind === 'samples'
           ? 'passes (samples per pixel)' : 'render time (s)', yLabel: 'relMSE'});
@@ -620,8 +650,13 @@
       const byVariant = new Map();
       scene.speed.points.forEach((p) => {
         if (!byVariant.has(p.variant)) byVariant.set(p.variant, []);
-        byVariant.get(p.variant).push({x: p.seconds, y: p.rel_mse, label: p.budget,
-                                       hollow: p.rel_mse < scene.noise_floor});
+        const below = p.rel_mse < scene.noise_floor;
+        byVariant.get(p.variant).push({
+          x: p.seconds, y: p.rel_mse, label: p.budget, hollow: below,
+          info: label(p.variant) + ' at ' + p.budget + ': ' + formatNumber(p.seconds) +
+                ' s, relMSE ' + formatNumber(p.rel_mse) + ' (mean of ' + p.seeds + ' seeds)' +
+                (p.pareto ? ', on the Pareto front' : '') + floorNote(below),
+        });
       });
       const series = [];
       for (const [v, points] of byVariant) {
@@ -652,6 +687,7 @@
     if (viewers.length > 0) activate(viewers[0]);
     document.querySelectorAll('canvas.plot').forEach((canvas) => {
       drawPlot(canvas, data.scenes[Number(canvas.dataset.scene)]);
+      attachReadout(canvas);
     });
   } catch (e) {
     pageErrors.push('start-up: ' + (e && e.stack ? e.stack : String(e)));
@@ -751,6 +787,18 @@
       send(document.body, new KeyboardEvent('keydown', {key: '0', bubbles: true}));
       check('key 0 resets the view', viewer.zoom === 1 && viewer.panX === 0);
       check('error map is drawn', drawnPixels(viewer.error) > 0);
+    }
+    const plot = Array.from(document.querySelectorAll('canvas.plot'))
+                     .find((c) => c.plotPoints && c.plotPoints.length > 0);
+    check('a plot with points', plot);
+    if (plot) {
+      const p = plot.plotPoints[0];
+      const box = plot.getBoundingClientRect();
+      plot.dispatchEvent(new MouseEvent('mousemove', {
+        clientX: box.left + p.x * box.width / plot.width,
+        clientY: box.top + p.y * box.height / plot.height, bubbles: true}));
+      check('hovering a point shows its values', plot.nextElementSibling.textContent === p.info,
+            plot.nextElementSibling.textContent);
     }
     check('no script errors', pageErrors.length === 0, pageErrors.join(' | '));
     const verdict = {ok: checks.every((c) => c.ok), checks};
