@@ -94,8 +94,9 @@ check "injection shown escaped" grep -qF "$escaped" "$report"
 check "no http:// or https:// in the page" bash -c "! grep -qE 'https?://' '$report'"
 check "not-applicable reason shown" grep -qF "cannot model" "$report"
 
-chromium_bin=$(command -v chromium || true)
-if [ -z "$chromium_bin" ]; then
+# GIBENCH_CHROMIUM names another Chromium binary (empty: none, to exercise the skip).
+chromium_bin=${GIBENCH_CHROMIUM-$(command -v chromium || true)}
+if [ -z "$chromium_bin" ] || [ ! -x "$chromium_bin" ]; then
   echo "browser test: $passed passed, $failed failed (without the browser part)"
   if [ "$failed" -gt 0 ]; then exit 1; fi
   echo "SKIP: chromium is not installed (scripts/setup.sh installs Debian's chromium)"
