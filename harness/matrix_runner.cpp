@@ -217,7 +217,8 @@ class MatrixRun {
       out["checkpoints"] = checkpoints;
       out["final_metrics"] = checkpoints.back()["metrics"];
       out["reference"] = {
-          {"folder", reference->folder.string()},
+          // Absolute, so `gibench report` finds it from any working directory.
+          {"folder", fs::absolute(reference->folder).string()},
           {"key", reference->provenance.value("key", "")},
           {"algorithm", reference->provenance["algorithm"].value("name", "")},
           {"samples_per_pixel", reference->provenance.value("passes", json(nullptr))},
