@@ -1,9 +1,14 @@
 # gibench_reports: the HTML report. It reads only results files (results.json, cell records,
 # images, the references they name) and links gibench_common for JSON and image reading —
 # never an algorithm (DESIGN.md).
-set(report_asset_files ${CMAKE_CURRENT_SOURCE_DIR}/assets/report.js
-                       ${CMAKE_CURRENT_SOURCE_DIR}/assets/report.css)
-set(report_asset_names report_js report_css)
+# The page's script is these files concatenated in this order (report_html.cpp).
+set(report_asset_names dom_helpers_js hdr_image_js image_viewer_js plots_js self_test_js
+                       report_main_js report_css)
+set(report_asset_files "")
+foreach(name ${report_asset_names})
+  string(REGEX REPLACE "_(js|css)$" ".\\1" file ${name})
+  list(APPEND report_asset_files ${CMAKE_CURRENT_SOURCE_DIR}/assets/${file})
+endforeach()
 set(report_assets_header ${PROJECT_BINARY_DIR}/generated/reports/report_assets.h)
 add_custom_command(
   OUTPUT ${report_assets_header}

@@ -1,7 +1,7 @@
 // IEEE 754 binary16 ("half") encoding of the report's embedded HDR images: 16 bits per
 // channel keep 11 significant bits over 2^-24 … 65504, enough for tone mapping at any
 // exposure and for relMSE maps, at a third of float's size. The browser decodes it
-// (reports/assets/report.js, halfToFloat).
+// (reports/assets/hdr_image.js, HALF_TO_FLOAT).
 #pragma once
 
 #include <cstdint>

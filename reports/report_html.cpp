@@ -208,8 +208,14 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
   out += "<pre id=\"selftest-result\" hidden></pre>";
   out += "<script type=\"application/json\" id=\"gibench-data\">" + json_for_script(page) +
          "</script><script>";
-  out += report_assets::report_js;
-  out += "</script></body></html>\n";
+  // One function scope around the script's files (see reports/CMakeLists.txt): they share
+  // declarations and leave no globals.
+  out += "(function () {\n'use strict';\n";
+  for (const std::string_view part :
+       {report_assets::dom_helpers_js, report_assets::hdr_image_js, report_assets::image_viewer_js,
+        report_assets::plots_js, report_assets::self_test_js, report_assets::report_main_js})
+    out += part;
+  out += "})();\n</script></body></html>\n";
   return out;
 }
 

@@ -1,6 +1,6 @@
 // The report page: one self-contained HTML document (no network, no CDN) with the tables
 // as HTML, and the images and plot data as one JSON element that the embedded script
-// (reports/assets/report.js) draws from. Pure: it formats what it is given; report_writer
+// (reports/assets/*.js) draws from. Pure: it formats what it is given; report_writer
 // reads the files.
 #pragma once
 
