@@ -7,6 +7,7 @@
 #include <chrono>
 
 #include "common/image_io.h"
+#include "common/input_error.h"
 #include "gibench_version.h"
 #include "reports/half_float.h"
 #include "reports/html_escape.h"
@@ -143,6 +144,8 @@ SceneImages load_scene_images(const ReportData& data, size_t s, const fs::path& 
 }
 
 ReportResult write_report(const fs::path& folder, const std::optional<fs::path>& output) {
+  if (output && fs::is_directory(*output))
+    throw InputError(output->string(), "", "is a folder; give the report's file name (-o FILE)");
   const ReportData data = load_report_data(folder);
   ReportResult result;
   result.file = output ? *output : folder / "report.html";

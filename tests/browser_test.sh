@@ -87,6 +87,9 @@ check "wrong type exits 2" [ "$status" -eq 2 ]
 check "wrong type names the JSON path" stderr_has "results.json: cells[1].seed"
 run report
 check "report without DIR exits 2" [ "$status" -eq 2 ]
+run report "$work/m" -o "$work/empty"
+check "-o naming a folder exits 2" [ "$status" -eq 2 ]
+check "-o naming a folder is named" stderr_has "$work/empty: is a folder"
 
 # Escaped everywhere, offline by construction.
 check "no raw injection in the page" bash -c "! grep -qF '$injection' '$report'"
