@@ -106,12 +106,14 @@ if [ -z "$chromium_bin" ] || [ ! -x "$chromium_bin" ]; then
   exit 77
 fi
 
-# Headless flags from ENVIRONMENT.md: no sandbox as root, and no background networking.
+# Headless flags from ENVIRONMENT.md: no sandbox as root, and no background networking;
+# --disable-dev-shm-usage because containers often have a tiny /dev/shm.
 browser() {
   local profile
   profile=$(mktemp -d -p "$work")
   timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --disable-quic \
     --no-first-run --disable-background-networking --disable-component-update --disable-sync \
+    --disable-dev-shm-usage \
     --user-data-dir="$profile" "$@" 2>>"$work/chromium.log"
 }
 verdict() {  # verdict FILE: the self-test's line from the dumped DOM
