@@ -13,8 +13,9 @@ add_library(gibench_harness STATIC
   slurm_manifest.cpp
   slurm_script.cpp
   slurm_submit.cpp
+  report_command.cpp
 )
-target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
+target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common gibench_reports
                       PRIVATE gibench_warnings)
 
 add_executable(gibench main.cpp)

@@ -117,6 +117,11 @@ int main(int argc, char** argv) {
   slurm->add_option("--time-limit", slurm_options.time_limit, "sbatch --time for every job");
   slurm->add_option("--store", slurm_store_text, "Reference store folder on a shared file system");
   slurm->add_flag("--submit", slurm_options.submit, "Submit the jobs (default: write them only)");
+  std::string report_folder, report_output;
+  CLI::App* report = app.add_subcommand(
+      "report", "Write the HTML report of a matrix output folder (default DIR/report.html)");
+  report->add_option("dir", report_folder, "Matrix output folder (holds results.json)")->required();
+  report->add_option("-o,--output", report_output, "Report file (default DIR/report.html)");
 
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
@@ -178,6 +183,11 @@ int main(int argc, char** argv) {
       if (!max_parallel_option->empty()) slurm_options.max_parallel = max_parallel;
       if (!slurm_store_text.empty()) slurm_options.store = slurm_store_text;
       return slurm_command(slurm_options);
+    }
+    if (*report) {
+      std::optional<std::filesystem::path> report_file;
+      if (!report_output.empty()) report_file = report_output;
+      return report_command(report_folder, report_file);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

@@ -11,11 +11,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// REPORT HOOK: gibench has no `report` subcommand on this branch. Once it has one
-// (`gibench report DIR`), set this to true and the merge job writes DIR's report after
-// joining the cells.
-constexpr bool kMergeJobWritesReport = false;
-
 // An #SBATCH option value. sbatch splits these lines on white space unless a value is in
 // double quotes, and treats a backslash as an escape, so anything beyond a plain word is
 // quoted and the characters that quoting cannot carry are refused.
@@ -117,13 +112,7 @@ std::string merge_job_script(const fs::path& gibench_binary, const fs::path& out
   out += "set -euo pipefail\n";
   out += fmt::format("{} merge {} --out {}\n", shell_quote(gibench_binary), shell_quote(out_folder),
                      shell_quote(out_folder));
-  if (kMergeJobWritesReport) {
-    out += fmt::format("{} report {}\n", shell_quote(gibench_binary), shell_quote(out_folder));
-  } else {
-    out +=
-        "# report: written here once gibench has a report subcommand "
-        "(kMergeJobWritesReport in harness/slurm_script.cpp)\n";
-  }
+  // `gibench merge` also writes DIR/report.html once results.json is complete.
   return out;
 }
 

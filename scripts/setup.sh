@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang-format
   python3
+  chromium  # headless, for the report's browser test (tests/browser_test.sh)
 )
 
 # scripts/fuzz.sh also needs clang and libFuzzer.

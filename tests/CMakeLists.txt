@@ -46,3 +46,10 @@ set_tests_properties(slurm_scripts PROPERTIES TIMEOUT 300)
 add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS slurm RUN_SERIAL TRUE)
+gibench_add_test(test_report test_report.cpp)
+target_link_libraries(test_report PRIVATE gibench_reports gibench_harness)
+
+# The report's page in a real browser (Debian's chromium; skipped, exit 77, without it).
+add_test(NAME browser_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/artefacts)
+set_tests_properties(browser_report PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
