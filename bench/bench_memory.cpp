@@ -8,6 +8,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <stdexcept>
 #include <vector>
 
@@ -79,7 +80,12 @@ int run_memory_probe(const std::string& algorithm) {
   const Scene scene = cornell_box_with_blob(kTriangles, kResolution);
   const SceneView view(scene);
   auto instance = entry.create();
-  instance->prepare(view, Settings::resolve(entry.info().settings, {}, entry.info().name), 1);
+  // Photon mapping without final gathering: the gather rays allocate nothing that lasts (the
+  // maps are built in prepare), and with them one pass at 1024² takes minutes.
+  using SettingValues = std::map<std::string, std::string>;
+  const SettingValues settings =
+      algorithm == "photon" ? SettingValues{{"gather_rays", "0"}} : SettingValues{};
+  instance->prepare(view, Settings::resolve(entry.info().settings, settings, entry.info().name), 1);
   Film film(kResolution, kResolution);
   instance->advance(film, 1);
   rusage usage{};

@@ -9,8 +9,8 @@
 namespace gibench::bench {
 
 // The child's job: cornell_box_with_blob(2^20 triangles, 1024) rendered with one pass of
-// `algorithm` at its default settings; prints the peak RSS in bytes on stdout. Returns the
-// process exit code.
+// `algorithm` at its default settings (photon: no final gathering); prints the peak RSS in bytes on
+// stdout. Returns the process exit code.
 int run_memory_probe(const std::string& algorithm);
 
 }  // namespace gibench::bench

@@ -43,6 +43,7 @@ struct SceneView::GeometryRecord {
   // Index of the shape's first primitive in emitters_, or -1 (top-level shapes only: a
   // prototype's shapes have one per instance, in first_emitter_).
   int32_t first_emitter = -1;
+  uint32_t first_primitive = 0;  // likewise, of SurfaceHit::primitive
   // Unit geometric normal per triangle, (p1 − p0) × (p2 − p0) normalised once at build time
   // rather than at every hit (object space for prototype shapes).
   std::vector<vec3> unit_normals;
@@ -195,8 +196,23 @@ void SceneView::collect_emitters() {
     }
   };
   for (const Shape& shape : scene_.shapes) add_shape(shape, mat4(1.0f), first_emitter_[0]);
-  for (size_t g = 0; g < scene_.shapes.size(); ++g)
+  // Canonical primitive indices, in the same key order.
+  first_primitive_.assign(1 + scene_.instances.size(), {});
+  uint32_t next_primitive = 0;
+  auto add_primitives = [&](const Shape& shape, std::vector<uint32_t>& firsts) {
+    firsts.push_back(next_primitive);
+    // An analytic shape is one primitive.
+    next_primitive +=
+        shape.kind == ShapeKind::Mesh ? static_cast<uint32_t>(shape.mesh.triangles.size()) : 1u;
+  };
+  for (const Shape& shape : scene_.shapes) add_primitives(shape, first_primitive_[0]);
+  for (size_t i = 0; i < scene_.instances.size(); ++i)
+    for (const Shape& shape : scene_.prototypes[scene_.instances[i].prototype].shapes)
+      add_primitives(shape, first_primitive_[1 + i]);
+  for (size_t g = 0; g < scene_.shapes.size(); ++g) {
     top_->records[g].first_emitter = first_emitter_[0][g];
+    top_->records[g].first_primitive = first_primitive_[0][g];
+  }
   for (size_t i = 0; i < scene_.instances.size(); ++i) {
     const Instance& instance = scene_.instances[i];
     for (const Shape& shape : scene_.prototypes[instance.prototype].shapes)
@@ -246,15 +262,18 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
   const GeometryRecord* record = nullptr;
   const InstanceTransform* transform = nullptr;
   int32_t first_emitter = -1;
+  uint32_t first_primitive = 0;
   if (instance_geometry != RTC_INVALID_GEOMETRY_ID) {
     const int32_t i = top_->records[instance_geometry].instance;
     const Instance& instance = scene_.instances[static_cast<size_t>(i)];
     record = &prototypes_[instance.prototype]->records[rayhit.hit.geomID];
     transform = &instance_transforms_[static_cast<size_t>(i)];
     first_emitter = first_emitter_[1 + static_cast<size_t>(i)][rayhit.hit.geomID];
+    first_primitive = first_primitive_[1 + static_cast<size_t>(i)][rayhit.hit.geomID];
   } else {
     record = &top_->records[rayhit.hit.geomID];
     first_emitter = record->first_emitter;
+    first_primitive = record->first_primitive;
   }
   const Shape* shape = record->shape;
 
@@ -314,6 +333,7 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
     }
   }
   hit.material = record->material;
+  hit.primitive = first_primitive + (shape->kind == ShapeKind::Mesh ? rayhit.hit.primID : 0u);
   hit.emitter = first_emitter < 0
                     ? -1
                     : first_emitter + static_cast<int32_t>(

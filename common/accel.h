@@ -41,6 +41,11 @@ struct SurfaceHit {
                                 // side as geometric_normal
   const Material* material = nullptr;
   int32_t emitter = -1;  // index into SceneView::emitters(), or -1
+  // The hit primitive in the scene's canonical order: every triangle of every top-level
+  // shape in order (a sphere counts as one primitive), then for each instance in order the
+  // primitives of its prototype's shapes likewise. Lets an algorithm map a hit to its own
+  // per-primitive data without searching (radiosity's patch locator).
+  uint32_t primitive = 0;
 
   // Emitted radiance towards a viewer in direction `towards_viewer` (unit, pointing away
   // from the surface): front side only unless the emitter is two-sided.
@@ -103,6 +108,9 @@ class SceneView {
   // first_emitter_[layer key][geometry] = index of the geometry's first primitive in
   // emitters_, or -1. Key 0 is the top level, key 1 + i is instance i.
   std::vector<std::vector<int32_t>> first_emitter_;
+  // first_primitive_[layer key][geometry]: the canonical index (SurfaceHit::primitive) of the
+  // geometry's first primitive, keyed like first_emitter_.
+  std::vector<std::vector<uint32_t>> first_primitive_;
   vec3 bounds_center_{0.0f};
   float bounds_radius_ = 0.0f;
   size_t geometry_bytes_ = 0;

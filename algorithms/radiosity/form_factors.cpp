@@ -29,7 +29,7 @@ PatchHit trace_to_patch(const SceneView& view, const PatchLocator& locator, cons
   counters.rays.fetch_add(1, std::memory_order_relaxed);
   SurfaceHit hit;
   if (!view.intersect(ray, hit)) return {};
-  const PatchHit patch = locator.locate(hit.position, ray.direction);
+  const PatchHit patch = locator.locate(hit, ray.direction);
   if (patch.patch < 0) counters.unlocated_hits.fetch_add(1, std::memory_order_relaxed);
   return patch;
 }

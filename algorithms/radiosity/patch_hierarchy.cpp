@@ -46,7 +46,13 @@ PatchHierarchy::PatchHierarchy(const Scene& scene, uint64_t target_patches) {
         // A mirroring transform reverses the winding, but the front side stays where the
         // transformed object-space normal points (what SceneView reports).
         if (mirrored) std::swap(p[1], p[2]);
-        if (triangle_area(p[0], p[1], p[2]) > 0.0f) add_triangle(p[0], p[1], p[2], material, shape);
+        // Shapes and triangles come in SceneView's canonical primitive order.
+        if (triangle_area(p[0], p[1], p[2]) > 0.0f) {
+          primitive_surface_.push_back(static_cast<int32_t>(surfaces_.size()));
+          add_triangle(p[0], p[1], p[2], material, shape);
+        } else {
+          primitive_surface_.push_back(-1);
+        }
       }
       return;
     }
@@ -61,6 +67,7 @@ PatchHierarchy::PatchHierarchy(const Scene& scene, uint64_t target_patches) {
               "uniform scale and translation: " +
               shape.json_path + " would be an ellipsoid");
       }
+    primitive_surface_.push_back(static_cast<int32_t>(surfaces_.size()));
     add_sphere(vec3(to_world * vec4(shape.sphere.center, 1.0f)), scale * shape.sphere.radius,
                material, shape);
   };
@@ -288,7 +295,8 @@ size_t PatchHierarchy::bytes() const {
   for (const auto& r : roots_) roots_bytes += r.capacity() * sizeof(uint32_t);
   return surfaces_.capacity() * sizeof(Surface) + elements_.capacity() * sizeof(Element) +
          patch_elements_.capacity() * sizeof(uint32_t) +
-         patch_vertices_.capacity() * sizeof(int32_t) + roots_bytes;
+         patch_vertices_.capacity() * sizeof(int32_t) +
+         primitive_surface_.capacity() * sizeof(int32_t) + roots_bytes;
 }
 
 }  // namespace gibench::radiosity

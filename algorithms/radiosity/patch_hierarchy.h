@@ -69,6 +69,11 @@ class PatchHierarchy {
     return roots_[2 * surface + static_cast<uint32_t>(side)];
   }
   std::vector<uint32_t> all_roots() const;
+  // The surface meshed from a scene primitive (SurfaceHit::primitive, in SceneView's
+  // canonical order), or -1 for a triangle too small to mesh.
+  int32_t surface_of_primitive(uint32_t primitive) const {
+    return primitive < primitive_surface_.size() ? primitive_surface_[primitive] : -1;
+  }
 
   size_t patch_count() const { return patch_elements_.size(); }
   uint32_t patch_element(size_t patch) const { return patch_elements_[patch]; }
@@ -101,6 +106,7 @@ class PatchHierarchy {
   void weld_vertices();
 
   std::vector<Surface> surfaces_;
+  std::vector<int32_t> primitive_surface_;  // see surface_of_primitive
   std::vector<Element> elements_;
   std::vector<std::vector<uint32_t>> roots_;
   std::vector<uint32_t> patch_elements_;

@@ -149,10 +149,26 @@ PatchHit PatchLocator::locate(const vec3& position, const vec3& incoming) const 
       best_barycentrics = barycentrics;
     }
   }
+  if (best < 0) return PatchHit{};
+  return descend(static_cast<uint32_t>(best), position, incoming, best_barycentrics);
+}
+
+PatchHit PatchLocator::locate(const SurfaceHit& hit, const vec3& incoming) const {
+  // One point query against the surface the ray hit: the barycentrics of the point (a
+  // sphere needs none), in the surface's own corner order, which a mirrored instance swaps.
+  const int32_t surface = hierarchy_.surface_of_primitive(hit.primitive);
+  if (surface < 0) return PatchHit{};
+  const Surface& s = hierarchy_.surfaces()[static_cast<size_t>(surface)];
+  vec3 barycentrics(0.0f);
+  if (s.kind == Surface::Kind::Triangle)
+    barycentrics = query_triangle(hit.position, s.corner[0], s.corner[1], s.corner[2]).barycentrics;
+  return descend(static_cast<uint32_t>(surface), hit.position, incoming, barycentrics);
+}
+
+PatchHit PatchLocator::descend(uint32_t surface_index, const vec3& position, const vec3& incoming,
+                               const vec3& barycentrics) const {
   PatchHit hit;
-  if (best < 0) return hit;
-  const uint32_t surface_index = static_cast<uint32_t>(best);
-  const Surface& s = surfaces[surface_index];
+  const Surface& s = hierarchy_.surfaces()[surface_index];
   const vec3 outward =
       s.kind == Surface::Kind::Triangle ? s.normal : glm::normalize(position - s.center);
   const int side = glm::dot(incoming, outward) < 0.0f ? 0 : 1;
@@ -163,7 +179,7 @@ PatchHit PatchLocator::locate(const vec3& position, const vec3& incoming) const 
     // Descend the midpoint split (patch_hierarchy.cpp's child order): a corner child holds
     // the points with that barycentric ≥ 1/2; the centre child the rest, with the
     // barycentrics remapped to the child (derived from m_ij = (p_i + p_j)/2).
-    vec3 b = best_barycentrics;
+    vec3 b = barycentrics;
     const Element* e = &elements[roots[0]];
     while (e->first_child >= 0) {
       int child;

@@ -1,12 +1,14 @@
-// Which patch a ray hit: SceneView reports a world-space hit point, not a primitive id, so
-// the point is looked up in a uniform grid over the radiosity surfaces (the nearest surface
-// among those whose bounds cover the point's cell), then the element tree is descended to
-// the leaf that contains it. The side hit is the one facing the incoming ray.
+// Which patch a ray hit. A ray hit names its primitive (SurfaceHit::primitive), which gives
+// the surface directly; a bare point is looked up in a uniform grid over the radiosity
+// surfaces (the nearest surface among those whose bounds cover the point's cell). Then the
+// element tree is descended to the leaf that contains the point. The side hit is the one
+// facing the incoming ray.
 #pragma once
 
 #include <vector>
 
 #include "algorithms/radiosity/patch_hierarchy.h"
+#include "common/accel.h"
 
 namespace gibench::radiosity {
 
@@ -21,12 +23,17 @@ class PatchLocator {
  public:
   explicit PatchLocator(const PatchHierarchy& hierarchy);
 
-  // `incoming`: direction of the ray that arrived at `position`.
+  // `incoming`: direction of the ray that arrived at the hit.
+  PatchHit locate(const SurfaceHit& hit, const vec3& incoming) const;
+  // The same for a point on a surface without a hit record (the grid search).
   PatchHit locate(const vec3& position, const vec3& incoming) const;
 
   size_t bytes() const;
 
  private:
+  PatchHit descend(uint32_t surface, const vec3& position, const vec3& incoming,
+                   const vec3& barycentrics) const;
+
   const PatchHierarchy& hierarchy_;
   vec3 grid_min_{0.0f}, cell_size_{1.0f};
   glm::ivec3 resolution_{1};

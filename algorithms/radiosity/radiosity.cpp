@@ -152,7 +152,7 @@ Radiosity::SampleRecord Radiosity::take_sample(int x, int y, uint64_t sample) co
     record.fixed = view_->scene().background;
     return record;
   }
-  const PatchHit patch = locator_->locate(hit.position, ray.direction);
+  const PatchHit patch = locator_->locate(hit, ray.direction);
   if (patch.patch < 0) unlocated_camera_hits_.fetch_add(1, std::memory_order_relaxed);
   record.patch = patch.patch;
   record.local = patch.local;
