@@ -9,6 +9,13 @@ add_library(gibench_harness STATIC
   matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp
+  check_suite.cpp
+  check_baselines.cpp
+  check_runner.cpp
+  check_command.cpp
+  gate_consistency.cpp
+  gate_convergence.cpp
+  gate_baseline_comparison.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
                       PRIVATE gibench_warnings)

@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "harness/check_runner.h"
 #include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
@@ -42,5 +43,9 @@ int algorithms_command(bool as_json);
 
 // `gibench scenes [DIR] [--json]`
 int scenes_command(const std::filesystem::path& folder, bool as_json);
+
+// `gibench check`: the statistical gates of a check suite (docs/check.md). Exit code 1 when
+// a gate fails (with --update-baselines: when the baselines were not written).
+int check_command(const std::filesystem::path& suite_file, const CheckOptions& options);
 
 }  // namespace gibench

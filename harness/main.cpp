@@ -102,6 +102,24 @@ int main(int argc, char** argv) {
   scenes->add_option("dir", scenes_dir, "Folder of scene files");
   scenes->add_flag("--json", as_json, "Print JSON");
 
+  // check
+  std::string check_suite_text = std::string(GIBENCH_SOURCE_SCENES_DIR) + "/check/default.json";
+  std::string check_out = "out/check", check_store_text;
+  CheckOptions check_options;
+  CLI::App* check = app.add_subcommand(
+      "check", "Run the statistical gates of a check suite; exit 1 when a gate fails");
+  check->add_option("--suite", check_suite_text,
+                    "Check suite (JSON); default: scenes/check/default.json");
+  check->add_option("--out", check_out,
+                    "Folder for check.json and failure maps (default out/check)");
+  check->add_flag("--update-baselines", check_options.update_baselines,
+                  "Rewrite the suite's baselines and say what moved");
+  check->add_option("--store", check_store_text, "Reference store folder");
+  check->add_option("--threads", check_options.threads, "Worker threads (0: all)")
+      ->check(CLI::Range(0, 4096));
+  check->add_option("--seed-offset", check_options.seed_offset,
+                    "Add this to every case seed (false-alarm measurements)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -147,6 +165,13 @@ int main(int argc, char** argv) {
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
       return merge_command(shards, merge_out);
+    }
+    if (*check) {
+      check_options.out = check_out;
+      std::optional<std::filesystem::path> store;
+      if (!check_store_text.empty()) store = check_store_text;
+      check_options.store = reference_store_folder(store);
+      return check_command(check_suite_text, check_options);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

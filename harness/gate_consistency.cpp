@@ -1,0 +1,116 @@
+#include "harness/gate_consistency.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "common/statistics.h"
+
+namespace gibench {
+
+namespace {
+constexpr size_t kWorstPixels = 5;
+}
+
+Film pool_films(const std::vector<Film>& films) {
+  if (films.empty()) throw std::invalid_argument("pool_films: no films");
+  Film pooled(films[0].width(), films[0].height());
+  for (const Film& film : films) {
+    if (film.width() != pooled.width() || film.height() != pooled.height())
+      throw std::invalid_argument("pool_films: films of different sizes");
+    for (int y = 0; y < film.height(); ++y) {
+      for (int x = 0; x < film.width(); ++x) {
+        const PixelAccumulator& from = film.pixel(x, y);
+        PixelAccumulator& to = pooled.pixel(x, y);
+        for (int c = 0; c < 3; ++c) {
+          to.sum[c] += from.sum[c];
+          to.sum_of_squares[c] += from.sum_of_squares[c];
+        }
+        to.samples += from.samples;
+        to.nonfinite_samples += from.nonfinite_samples;
+      }
+    }
+  }
+  return pooled;
+}
+
+ZTestOutcome pixel_z_test(const Film& test, const RgbImage& reference_mean,
+                          const RgbImage& reference_variance_of_mean,
+                          const ConsistencyGateSpec& spec) {
+  if (test.width() != reference_mean.width || test.height() != reference_mean.height ||
+      reference_variance_of_mean.width != reference_mean.width ||
+      reference_variance_of_mean.height != reference_mean.height)
+    throw std::invalid_argument(fmt::format("Z-test: image is {}x{}, reference is {}x{}",
+                                            test.width(), test.height(), reference_mean.width,
+                                            reference_mean.height));
+  ZTestOutcome out;
+  const int w = test.width(), h = test.height();
+  out.tests = static_cast<size_t>(w) * static_cast<size_t>(h) * 3;
+  out.alpha_per_test = stats::sidak_alpha(spec.alpha, out.tests);
+  ZTestMaps& maps = out.maps;
+  maps.image = mean_image(test);
+  maps.reference = reference_mean;
+  maps.variance = maps.error = maps.p_value = RgbImage(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const dvec3 mean = test.mean(x, y);
+      const dvec3 sample_variance = test.sample_variance(x, y);
+      const double n = static_cast<double>(std::max<uint64_t>(test.pixel(x, y).samples, 1));
+      for (int c = 0; c < 3; ++c) {
+        // TESTING.md: var_test/n + var_ref/n_ref; the reference stores the latter directly.
+        const double variance = std::max(sample_variance[c], spec.variance_floor) / n +
+                                std::max(reference_variance_of_mean.at(x, y)[c], 0.0);
+        const double error = mean[c] - reference_mean.at(x, y)[c];
+        const double p = stats::normal_two_sided_p(error / std::sqrt(variance));
+        maps.variance.at(x, y)[c] = variance;
+        maps.error.at(x, y)[c] = error;
+        maps.p_value.at(x, y)[c] = p;
+        if (p > out.alpha_per_test) ++out.passed;
+        if (out.worst.size() < kWorstPixels || p < out.worst.back().p_value) {
+          if (out.worst.size() == kWorstPixels) out.worst.pop_back();
+          const ZTestPixel pixel{x, y, c, mean[c], reference_mean.at(x, y)[c], std::sqrt(variance),
+                                 p};
+          out.worst.insert(std::upper_bound(out.worst.begin(), out.worst.end(), pixel,
+                                            [](const ZTestPixel& a, const ZTestPixel& b) {
+                                              return a.p_value < b.p_value;
+                                            }),
+                           pixel);
+        }
+      }
+    }
+  }
+  out.pass_fraction = static_cast<double>(out.passed) / static_cast<double>(out.tests);
+  return out;
+}
+
+GateResult consistency_gate(const ZTestOutcome& outcome, const ConsistencyGateSpec& spec) {
+  GateResult result;
+  result.gate = "consistency";
+  result.passed = outcome.pass_fraction >= spec.pass_fraction;
+  result.measured =
+      fmt::format("{:.2f}% of {} pixel tests pass", 100.0 * outcome.pass_fraction, outcome.tests);
+  result.criterion =
+      fmt::format(">= {:.2f}% with p > {:.3g}", 100.0 * spec.pass_fraction, outcome.alpha_per_test);
+  result.record = {{"tests", outcome.tests},
+                   {"passed", outcome.passed},
+                   {"pass_fraction", outcome.pass_fraction},
+                   {"alpha", spec.alpha},
+                   {"alpha_per_test", outcome.alpha_per_test},
+                   {"required_pass_fraction", spec.pass_fraction},
+                   {"variance_floor", spec.variance_floor}};
+  nlohmann::json worst = nlohmann::json::array();
+  for (const ZTestPixel& p : outcome.worst)
+    worst.push_back({{"x", p.x},
+                     {"y", p.y},
+                     {"channel", p.channel},
+                     {"value", p.value},
+                     {"reference", p.reference},
+                     {"standard_error", p.standard_error},
+                     {"p_value", p.p_value}});
+  result.record["smallest_p_values"] = worst;
+  return result;
+}
+
+}  // namespace gibench
