@@ -34,3 +34,10 @@ gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
+
+# `gibench check`: the gates, and the fault-injection proof that they work (tests/faults/).
+add_subdirectory(faults)
+gibench_add_test(test_check test_check.cpp)
+target_link_libraries(test_check PRIVATE gibench_faults gibench_harness)
+target_compile_definitions(test_check PRIVATE
+  GIBENCH_TEST_STORE="${PROJECT_BINARY_DIR}/test-reference-store")
