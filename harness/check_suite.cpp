@@ -81,7 +81,8 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
     top.required("name").fail("names may hold letters, digits, '-', '_' and '.' only");
   {
     fs::path baselines = top.required("baselines", "the baseline file").as_nonempty_string();
-    suite.baselines = baselines.is_relative() ? base_folder / baselines : baselines;
+    suite.baselines =
+        (baselines.is_relative() ? base_folder / baselines : baselines).lexically_normal();
   }
   if (auto reference = top.optional("reference")) {
     JsonObject r = reference->as_object();
@@ -101,7 +102,7 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
     if (!names.insert(c.name).second)
       o.required("name").fail("case '" + c.name + "' is defined twice");
     c.scene = o.get_nonempty_string("scene");
-    if (c.scene.is_relative()) c.scene = base_folder / c.scene;
+    if (c.scene.is_relative()) c.scene = (base_folder / c.scene).lexically_normal();
     if (auto resolution = o.optional("resolution")) {
       const auto sides = resolution->as_array(2, 2);
       c.resolution = std::make_pair(sides[0].as_int(Range::closed(1, 4096)),
