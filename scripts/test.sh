@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up, builds, checks formatting, and runs every test: the ctest suite (unit, analytic
-# and statistical tests, the command-line tests) in the Release build, then the same suite
+# and statistical tests, the command-line tests) in the Release build, then `gibench check`
+# on the default suite (the statistical gates, docs/check.md), then the same ctest suite
 # built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize"),
 # then a 30-second libFuzzer smoke run of the scene loader (scripts/fuzz.sh).
 set -euo pipefail
@@ -10,6 +11,11 @@ bash scripts/check-format.sh
 
 echo "== tests (Release)"
 (cd build && ctest --output-on-failure --timeout 900 -j "$(nproc)")
+
+echo "== gibench check (default suite, docs/check.md)"
+check_start=$SECONDS
+build/gibench check --out build/check
+echo "gibench check took $((SECONDS - check_start)) s"
 
 echo "== tests (AddressSanitizer + UndefinedBehaviorSanitizer)"
 cmake --preset sanitize

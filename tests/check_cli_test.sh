@@ -1,0 +1,82 @@
+#!/usr/bin/env bash
+# Command-line tests of `gibench check`: exit codes 0 / 1 / 2, the gate table, baselines
+# written with provenance and what moved, failure maps as EXR. Small suites in a scratch
+# folder with their own reference store, so the committed baselines are never touched.
+# Usage: check_cli_test.sh PATH/TO/gibench SOURCE_DIR
+set -uo pipefail
+gibench=$1
+source_dir=$(cd "$2" && pwd)
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+passed=0
+failed=0
+
+check() {  # check NAME CONDITION...
+  local name=$1
+  shift
+  if "$@"; then
+    passed=$((passed + 1))
+  else
+    failed=$((failed + 1))
+    echo "FAIL: $name"
+  fi
+}
+run() {
+  "$gibench" "$@" >"$work/stdout" 2>"$work/stderr"
+  status=$?
+}
+stderr_has() { grep -qF -- "$1" "$work/stderr"; }
+stdout_has() { grep -qF -- "$1" "$work/stdout"; }
+
+store=(--store "$work/store")
+suite=$work/suite.json
+cat >"$suite" <<JSON
+{
+  "format": 1, "name": "cli", "baselines": "baselines/cli.json",
+  "reference": {"samples": 256, "seed": 0},
+  "cases": [
+    {"name": "whitted-box", "scene": "$source_dir/scenes/cornell-box.json",
+     "resolution": [16, 16], "algorithm": "whitted", "seeds": [1, 2, 3], "samples": 4,
+     "gates": {"bias": {}}}
+  ]
+}
+JSON
+
+# Bad input: exit 2 with the file and the JSON path.
+sed 's/"bias": {}/"bais": {}/' "$suite" >"$work/typo.json"
+run check --suite "$work/typo.json" --out "$work/o" "${store[@]}"
+check "typo exits 2" [ "$status" -eq 2 ]
+check "typo names the path" stderr_has "typo.json: cases[0].gates"
+check "typo suggests the key" stderr_has "bias"
+run check --suite "$work/absent.json" --out "$work/o" "${store[@]}"
+check "missing suite exits 2" [ "$status" -eq 2 ]
+
+# No baseline yet: the bias gate fails (exit 1), the table says why, the maps are written.
+run check --suite "$suite" --out "$work/o1" "${store[@]}"
+check "no baseline exits 1" [ "$status" -eq 1 ]
+check "table has the gate" stdout_has "whitted-box  bias"
+check "table asks for baselines" stdout_has "--update-baselines"
+for map in image reference variance error p_value; do
+  check "failure writes $map.exr" [ -s "$work/o1/whitted-box/$map.exr" ]
+done
+check "check.json written" [ -s "$work/o1/check.json" ]
+
+# --update-baselines writes them with provenance and says what moved; then the check passes.
+run check --suite "$suite" --out "$work/o2" --update-baselines "${store[@]}"
+check "update exits 0" [ "$status" -eq 0 ]
+check "update says what moved" stdout_has "whitted-box bias: new"
+check "baseline file written" [ -s "$work/baselines/cli.json" ]
+check "baseline has provenance" grep -q '"code_version"' "$work/baselines/cli.json"
+run check --suite "$suite" --out "$work/o3" "${store[@]}"
+check "check passes" [ "$status" -eq 0 ]
+check "table shows pass" stdout_has "check passed"
+check "no maps when passing" [ ! -e "$work/o3/whitted-box" ]
+
+# A moved baseline (another configuration) is stale: the gate fails until updated.
+sed 's/"samples": 4,/"samples": 8,/' "$suite" >"$work/suite8.json"
+run check --suite "$work/suite8.json" --out "$work/o4" "${store[@]}"
+check "stale baseline exits 1" [ "$status" -eq 1 ]
+check "stale baseline is named" stdout_has "stale"
+
+echo "check_cli_test: $passed passed, $failed failed"
+((failed == 0))
