@@ -33,6 +33,9 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
+// The failure maps, in ZTestMaps order.
+constexpr const char* kMapNames[] = {"image", "reference", "variance", "error", "p_value"};
+
 // An image as a film of one sample per pixel, so write_exr writes exactly its values.
 Film film_of(const RgbImage& image) {
   Film film(image.width, image.height);
@@ -255,16 +258,27 @@ class CaseRunner {
     finite.record = {{"nonfinite_samples", nonfinite}, {"samples", pooled.total_samples()}};
     report.gates.push_back(finite);
 
-    if (!report.passed()) write_artefacts(c, z.maps, report);
+    if (!report.passed()) {
+      write_artefacts(c, z.maps, report);
+    } else {
+      remove_stale_artefacts(c);
+    }
+  }
+
+  // Maps left by an earlier failing run in the same --out would look like this run's.
+  void remove_stale_artefacts(const CheckCase& c) {
+    const fs::path folder = options_.out / c.name;
+    std::error_code ignored;
+    for (const char* map : kMapNames) fs::remove(folder / (std::string(map) + ".exr"), ignored);
+    fs::remove(folder, ignored);  // only if now empty
   }
 
   void write_artefacts(const CheckCase& c, const ZTestMaps& maps, CaseReport& report) {
     const fs::path folder = options_.out / c.name;
-    write_exr(folder / "image.exr", film_of(maps.image));
-    write_exr(folder / "reference.exr", film_of(maps.reference));
-    write_exr(folder / "variance.exr", film_of(maps.variance));
-    write_exr(folder / "error.exr", film_of(maps.error));
-    write_exr(folder / "p_value.exr", film_of(maps.p_value));
+    const RgbImage* images[] = {&maps.image, &maps.reference, &maps.variance, &maps.error,
+                                &maps.p_value};
+    for (size_t i = 0; i < std::size(kMapNames); ++i)
+      write_exr(folder / (std::string(kMapNames[i]) + ".exr"), film_of(*images[i]));
     report.artefacts = folder;
   }
 

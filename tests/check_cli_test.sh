@@ -71,6 +71,8 @@ run check --suite "$suite" --out "$work/o3" "${store[@]}"
 check "check passes" [ "$status" -eq 0 ]
 check "table shows pass" stdout_has "check passed"
 check "no maps when passing" [ ! -e "$work/o3/whitted-box" ]
+run check --suite "$suite" --out "$work/o1" "${store[@]}"
+check "passing run removes earlier maps" [ ! -e "$work/o1/whitted-box" ]
 
 # A moved baseline (another configuration) is stale: the gate fails until updated.
 sed 's/"samples": 4,/"samples": 8,/' "$suite" >"$work/suite8.json"
