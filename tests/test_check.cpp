@@ -3,6 +3,7 @@
 // broken copies of the algorithms (tests/faults/) must fail on the gate each fault should
 // trip, while the unmodified algorithms pass with seeds other than the baseline's.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -294,7 +295,9 @@ TEST(CheckSuite, ErrorsNameTheJsonPath) {
 class CheckFaults : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    root_ = new fs::path(fs::path(::testing::TempDir()) / "gibench-check-faults");
+    // ctest runs each test in its own process, several at once: each gets its own folder.
+    root_ = new fs::path(fs::path(::testing::TempDir()) /
+                         ("gibench-check-faults-" + std::to_string(getpid())));
     fs::remove_all(*root_);
     suite_ =
         new CheckSuite(load_check_suite(fs::path(GIBENCH_SOURCE_DIR) / "tests/check/faults.json"));
@@ -306,6 +309,8 @@ class CheckFaults : public ::testing::Test {
     ASSERT_TRUE(report.baselines_written) << report.baselines_refused;
   }
   static void TearDownTestSuite() {
+    std::error_code ignored;
+    fs::remove_all(*root_, ignored);
     delete suite_;
     delete root_;
   }
