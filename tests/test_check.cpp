@@ -359,12 +359,15 @@ TEST_F(CheckFaults, UnmodifiedAlgorithmsPassWithOtherSeeds) {
 }
 
 TEST_F(CheckFaults, AlbedoScaledFailsConsistencyAndBias) {
-  const CheckReport report = run_with(faults::Fault::AlbedoScaled, {"path", "whitted"});
+  const CheckReport report = run_with(faults::Fault::AlbedoScaled, {"path", "whitted", "sppm"});
   EXPECT_FALSE(report.passed());
   // Furnace: L = 1/(1 − 0.485) instead of 1/(1 − 0.5), 2.9% low against a tiny variance.
   EXPECT_FALSE(gate_passed(report, "path-furnace", "consistency"));
   EXPECT_FALSE(gate_passed(report, "whitted-cornell-box", "bias"));
   EXPECT_TRUE(gate_passed(report, "path-furnace", "finite"));
+  // sppm carries the fault too but is not asserted: at this budget its per-pixel noise hides
+  // a 3% albedo error (measured: consistency 99.87%, error at budget +1.0 SE; docs/check.md
+  // lists this blind spot). The path tracer's furnace catches it.
   // The failing case's maps are written as EXR.
   for (const char* map : {"image", "reference", "variance", "error", "p_value"})
     EXPECT_TRUE(fs::exists(*root_ / faults::fault_name(faults::Fault::AlbedoScaled) /
@@ -389,10 +392,11 @@ TEST_F(CheckFaults, SamplesCountedTwiceFailsErrorAtBudget) {
 }
 
 TEST_F(CheckFaults, LightPowerHalvedFailsConsistencyAndBias) {
-  const CheckReport report = run_with(faults::Fault::LightPowerHalved, {"path", "whitted"});
+  const CheckReport report = run_with(faults::Fault::LightPowerHalved, {"path", "whitted", "sppm"});
   EXPECT_FALSE(report.passed());
   EXPECT_FALSE(gate_passed(report, "path-furnace", "consistency"));
   EXPECT_FALSE(gate_passed(report, "path-cornell-box", "consistency"));
+  EXPECT_FALSE(gate_passed(report, "sppm-cornell-box", "consistency"));
   EXPECT_FALSE(gate_passed(report, "whitted-cornell-box", "bias"));
 }
 

@@ -7,7 +7,9 @@
 // | AlbedoScaled          | wrapper: every material's albedo × 0.97 before prepare       |
 // | LightPowerHalved      | wrapper: every emission, point and directional light × 0.5   |
 // | SamplesCountedTwice   | wrapper: every second pass repeats the previous pass's film  |
-// |                       | contribution instead of rendering new samples                |
+// |                       | contribution instead of rendering new samples (for           |
+// |                       | algorithms whose passes add samples: not sppm, which         |
+// |                       | rewrites its film every pass)                                |
 // | RouletteWeight        | a copy of algorithms/path/path_tracer.cpp generated at       |
 // |                       | configure time (tests/faults/CMakeLists.txt) whose Russian   |
 // |                       | roulette survivors are weighted factor/q instead of 1/q      |
