@@ -110,11 +110,11 @@ class CaseRunner {
     const AlgorithmInfo info = find_algorithm(c.algorithm).info();
     const FeatureSet missing = required_features(scene).missing_from(info.supported);
     if (!missing.empty())
-      throw InputError(suite_.file.string(), "cases: " + c.name,
+      throw InputError(suite_.file.string(), c.json_path + ".algorithm",
                        "algorithm '" + c.algorithm + "' cannot model " + c.scene.string() +
                            ": it lacks " + join_feature_names(missing));
-    const Settings settings = Settings::resolve_json(info.settings, c.settings, info.name,
-                                                     suite_.file.string(), c.name + ".settings");
+    const Settings settings = Settings::resolve_json(
+        info.settings, c.settings, info.name, suite_.file.string(), c.json_path + ".settings");
     try {
       ReferenceRequest request;
       request.scene_file = c.scene;

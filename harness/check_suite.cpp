@@ -96,6 +96,7 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
   for (const JsonValue& item : top.required("cases", "an array of cases").as_array(1)) {
     JsonObject o = item.as_object();
     CheckCase c;
+    c.json_path = item.path();
     c.name = o.get_nonempty_string("name");
     if (!is_safe_name(c.name))
       o.required("name").fail("names may hold letters, digits, '-', '_' and '.' only");

@@ -48,7 +48,8 @@ struct BiasGateSpec {
 };
 
 struct CheckCase {
-  std::string name;  // unique; letters, digits, '-', '_', '.'
+  std::string name;       // unique; letters, digits, '-', '_', '.'
+  std::string json_path;  // where it is in the suite ("cases[2]"), for messages
   std::filesystem::path scene;
   std::optional<std::pair<int, int>> resolution;
   std::string algorithm;

@@ -50,6 +50,12 @@ check "typo names the path" stderr_has "typo.json: cases[0].gates"
 check "typo suggests the key" stderr_has "bias"
 run check --suite "$work/absent.json" --out "$work/o" "${store[@]}"
 check "missing suite exits 2" [ "$status" -eq 2 ]
+sed -e 's/cornell-box.json/cornell-spheres.json/' -e 's/"whitted"/"radiosity"/' "$suite" \
+  >"$work/unfit.json"
+run check --suite "$work/unfit.json" --out "$work/o" "${store[@]}"
+check "unfit algorithm exits 2" [ "$status" -eq 2 ]
+check "unfit algorithm names the case" stderr_has "unfit.json: cases[0].algorithm"
+check "unfit algorithm names the features" stderr_has "mirror_material"
 
 # No baseline yet: the bias gate fails (exit 1), the table says why, the maps are written.
 run check --suite "$suite" --out "$work/o1" "${store[@]}"
