@@ -14,6 +14,13 @@ add_library(gibench_harness STATIC
   slurm_script.cpp
   slurm_submit.cpp
   report_command.cpp
+  check_suite.cpp
+  check_baselines.cpp
+  check_runner.cpp
+  check_command.cpp
+  gate_consistency.cpp
+  gate_convergence.cpp
+  gate_baseline_comparison.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common gibench_reports
                       PRIVATE gibench_warnings)

@@ -53,3 +53,12 @@ target_link_libraries(test_report PRIVATE gibench_reports gibench_harness)
 add_test(NAME browser_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/artefacts)
 set_tests_properties(browser_report PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# `gibench check`: the gates, and the fault-injection proof that they work (tests/faults/).
+add_subdirectory(faults)
+gibench_add_test(test_check test_check.cpp)
+target_link_libraries(test_check PRIVATE gibench_faults gibench_harness)
+target_compile_definitions(test_check PRIVATE
+  GIBENCH_TEST_STORE="${PROJECT_BINARY_DIR}/test-reference-store")
+add_test(NAME check_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(check_cli PROPERTIES TIMEOUT 300)
