@@ -10,6 +10,7 @@ add_library(gibench_algorithms STATIC
   radiosity/radiosity.cpp
   photon/photon_emission.cpp
   photon/photon_map.cpp
+  photon/photon_memory.cpp
   photon/photon_mapper.cpp
   photon/photon_tracer.cpp
   photon/sppm.cpp

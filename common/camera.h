@@ -33,7 +33,8 @@ class Camera {
 
  private:
   vec3 position_, u_, v_, w_;
-  vec3 origin_;  // O: the image plane's (l, t) corner
+  vec3 origin_;         // O: the image plane's (l, t) corner
+  vec3 corner_offset_;  // O − C, kept apart so ray directions never round through |C|
   float delta_u_, delta_v_;
   int width_, height_;
 };

@@ -9,6 +9,13 @@ add_library(gibench_harness STATIC
   matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp
+  stress_command.cpp
+  stress_geometry_cases.cpp
+  stress_measure.cpp
+  stress_registry.cpp
+  stress_runner.cpp
+  stress_scale_cases.cpp
+  stress_transport_cases.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common
                       PRIVATE gibench_warnings)

@@ -9,6 +9,7 @@
 #include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
+#include "harness/stress_runner.h"
 
 namespace gibench {
 
@@ -42,5 +43,9 @@ int algorithms_command(bool as_json);
 
 // `gibench scenes [DIR] [--json]`
 int scenes_command(const std::filesystem::path& folder, bool as_json);
+
+// `gibench stress`: the stress cases (docs/stress.md). Exit code 1 when any case fails (with
+// --mutate: when any broken input passes).
+int stress_command(const StressOptions& options);
 
 }  // namespace gibench

@@ -102,6 +102,18 @@ int main(int argc, char** argv) {
   scenes->add_option("dir", scenes_dir, "Folder of scene files");
   scenes->add_flag("--json", as_json, "Print JSON");
 
+  StressOptions stress_options;
+  std::string stress_algorithm;
+  std::string stress_out = "out/stress";
+  CLI::App* stress = app.add_subcommand(
+      "stress", "Run the numerical stress cases against every algorithm (docs/stress.md)");
+  stress->add_option("--algorithm", stress_algorithm, "Only this algorithm");
+  stress->add_option("--case", stress_options.cases, "Only this case (repeatable)");
+  stress->add_option("--out", stress_out, "Output folder for stress.json (default out/stress)");
+  stress->add_option("--seed", stress_options.seed, "Random seed");
+  stress->add_flag("--mutate", stress_options.mutate,
+                   "Run each case's deliberately broken input; exit 0 when every one fails");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -147,6 +159,12 @@ int main(int argc, char** argv) {
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
       return merge_command(shards, merge_out);
+    }
+    if (*stress) {
+      if (!stress_algorithm.empty()) stress_options.algorithm = stress_algorithm;
+      stress_options.out = stress_out;
+      stress_options.scenes_folder = GIBENCH_SOURCE_SCENES_DIR;
+      return stress_command(stress_options);
     }
     if (*algorithms) return algorithms_command(as_json);
     if (*scenes) return scenes_command(scenes_dir, as_json);

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/bsdf.h"
 #include "common/tile_renderer.h"
@@ -32,9 +33,9 @@ AlgorithmInfo PhotonMapper::info() {
       Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
       Feature::ShadingNormals,  Feature::DeltaLightCaustics};
   info.settings = {
-      SettingSpec::integer("global_photons", 200000, 1, 100000000,
+      SettingSpec::integer("global_photons", 200000, 1, 1000000000000,
                            "photons emitted for the global map (stored at every diffuse hit)"),
-      SettingSpec::integer("caustic_photons", 200000, 1, 100000000,
+      SettingSpec::integer("caustic_photons", 200000, 1, 1000000000000,
                            "photons emitted for the caustic map (light -> specular+ -> diffuse)"),
       SettingSpec::integer("k", 50, 1, 10000, "photons per radiance estimate (k nearest)"),
       SettingSpec::real("max_radius", 0.05, 1e-6, 1.0,
@@ -67,6 +68,11 @@ void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint
   passes_done_ = 0;
   totals_ = {};
 
+  // Each emitted photon is stored at least once in a closed scene: refuse up front what
+  // cannot fit (photon_memory.h).
+  check_photon_memory(static_cast<uint64_t>(settings.integer("global_photons")) +
+                          static_cast<uint64_t>(settings.integer("caustic_photons")),
+                      "photon: global_photons + caustic_photons");
   auto start = std::chrono::steady_clock::now();
   const PhotonSource global_source(view, static_cast<uint64_t>(settings.integer("global_photons")));
   const PhotonSource caustic_source(view,

@@ -3,6 +3,11 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <atomic>
+
+#include "algorithms/photon/photon_memory.h"
+#include "common/input_error.h"
+
 #include "common/bsdf.h"
 #include "common/tile_renderer.h"
 
@@ -78,6 +83,11 @@ void trace_one(const SceneView& view, const EmittedPhoton& emitted, Sampler& sam
 TracedPhotons trace_photons(const SceneView& view, const PhotonSource& source,
                             const PhotonTraceOptions& options) {
   const uint64_t count = source.photon_count();
+  // A path may store a photon at every diffuse hit, so the map can outgrow the emitted
+  // count (by 1/(1 − ρ) in a furnace): past the memory limit, tracing stops with an
+  // InputError instead of the OS killing the process (photon_memory.h).
+  const uint64_t storage_limit = photon_storage_limit();
+  std::atomic<uint64_t> stored{0};
   const uint64_t chunks = (count + kChunk - 1) / kChunk;
   std::vector<std::vector<Photon>> per_chunk(chunks);
   std::vector<uint64_t> rays(chunks, 0);
@@ -92,6 +102,15 @@ TracedPhotons trace_photons(const SceneView& view, const PhotonSource& source,
                           if (!source.emit(i, sampler, emitted)) continue;
                           trace_one(view, emitted, sampler, options, per_chunk[c], rays[c]);
                         }
+                        const uint64_t total = stored += per_chunk[c].size();
+                        if (total > storage_limit)
+                          throw InputError(
+                              "photon tracing", "",
+                              "more than " + std::to_string(storage_limit) +
+                                  " photons stored (each needs up to " +
+                                  std::to_string(kPhotonPeakBytes) +
+                                  " bytes while the map is built): more than the available "
+                                  "memory; emit fewer photons or limit max_bounces");
                       }
                     });
   TracedPhotons out;

@@ -3,6 +3,7 @@
 #include <mutex>
 
 #include "algorithms/photon/photon_map.h"
+#include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/tile_renderer.h"
 
@@ -24,7 +25,7 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
       Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
       Feature::ShadingNormals,  Feature::DeltaLightCaustics};
   info.settings = {
-      SettingSpec::integer("photons_per_pass", 100000, 1, 100000000, "photons emitted per pass"),
+      SettingSpec::integer("photons_per_pass", 100000, 1, 1000000000000, "photons emitted per pass"),
       SettingSpec::real("initial_radius", 0.01, 1e-7, 1.0,
                         "starting gather radius, as a fraction of the scene's bounding radius"),
       SettingSpec::real("alpha", 2.0 / 3.0, 0.01, 0.99,
@@ -43,6 +44,8 @@ void StochasticProgressivePhotonMapper::prepare(const SceneView& view, const Set
   view_ = &view;
   camera_.emplace(view.scene().camera);
   lights_ = std::make_unique<LightSampler>(view);
+  check_photon_memory(static_cast<uint64_t>(settings.integer("photons_per_pass")),
+                      "sppm: photons_per_pass");
   source_ = std::make_unique<PhotonSource>(
       view, static_cast<uint64_t>(settings.integer("photons_per_pass")));
   seed_ = seed;

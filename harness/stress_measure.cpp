@@ -1,0 +1,200 @@
+#include "harness/stress_measure.h"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "algorithms/registry.h"
+#include "common/accel.h"
+#include "common/scene_loader.h"
+#include "common/settings.h"
+#include "common/statistics.h"
+
+namespace gibench {
+
+std::map<std::string, std::string> stress_settings(const std::string& algorithm) {
+  // Budgets sized so that every case against every algorithm fits in about three minutes on
+  // two cores; each is far above what the case's criterion needs to resolve its failure.
+  if (algorithm == "photon")
+    return {{"global_photons", "20000"}, {"caustic_photons", "20000"}, {"gather_rays", "4"}};
+  if (algorithm == "sppm") return {{"photons_per_pass", "5000"}};
+  if (algorithm == "radiosity") return {{"patches", "64"}};
+  return {};
+}
+
+int stress_passes(const std::string& algorithm) {
+  if (algorithm == "sppm") return 8;
+  if (algorithm == "radiosity") return 8;
+  if (algorithm == "whitted") return 4;
+  if (algorithm == "photon") return 4;
+  return 16;
+}
+
+PreparedAlgorithm::PreparedAlgorithm(const Scene& scene, const std::string& algorithm,
+                                     uint64_t seed,
+                                     const std::map<std::string, std::string>& overrides) {
+  const AlgorithmEntry& entry = find_algorithm(algorithm);
+  const AlgorithmInfo info = entry.info();
+  std::map<std::string, std::string> values = stress_settings(algorithm);
+  for (const auto& [key, value] : overrides) values[key] = value;
+  // Settings first: a bad value is an InputError before any Embree work.
+  const Settings settings = Settings::resolve(info.settings, values, info.name, "stress");
+  view_ = std::make_unique<SceneView>(scene);
+  algorithm_ = entry.create();
+  algorithm_->prepare(*view_, settings, seed);
+}
+
+PreparedAlgorithm::~PreparedAlgorithm() {
+  algorithm_.reset();
+  view_.reset();
+}
+
+void PreparedAlgorithm::advance(Film& film, int passes) { algorithm_->advance(film, passes); }
+
+nlohmann::json PreparedAlgorithm::stats() const { return algorithm_->stats(); }
+
+const Film& scale_base_film(const StressContext& context, const std::string& algorithm) {
+  auto& films = *context.shared_films;
+  const std::string key = "scale-base/" + algorithm;
+  auto found = films.find(key);
+  if (found == films.end())
+    found = films
+                .emplace(key, stress_render(load_stress_scene(context, "scale-base.json"),
+                                            algorithm, context.seed)
+                                  .film)
+                .first;
+  return found->second;
+}
+
+StressRender stress_render(const Scene& scene, const std::string& algorithm, uint64_t seed,
+                           const std::map<std::string, std::string>& overrides, int passes) {
+  const auto start = std::chrono::steady_clock::now();
+  PreparedAlgorithm prepared(scene, algorithm, seed, overrides);
+  StressRender out;
+  out.film = Film(scene.camera.width, scene.camera.height);
+  prepared.advance(out.film, passes > 0 ? passes : stress_passes(algorithm));
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.stats = prepared.stats();
+  if (const uint64_t bad = out.film.total_nonfinite_samples(); bad > 0)
+    throw std::runtime_error(std::to_string(bad) + " NaN/Inf samples");
+  return out;
+}
+
+FilmComparison compare_films(const Film& a, const Film& b, double b_factor,
+                             double variance_floor) {
+  const size_t tests = a.pixel_count() * 3;
+  const double alpha = stats::sidak_alpha(0.01, tests);
+  const double floor = variance_floor * b_factor * b_factor;
+  FilmComparison out;
+  size_t passed = 0;
+  for (int y = 0; y < a.height(); ++y) {
+    for (int x = 0; x < a.width(); ++x) {
+      const dvec3 mean_a = a.mean(x, y), mean_b = b.mean(x, y);
+      const dvec3 var_a = a.sample_variance(x, y), var_b = b.sample_variance(x, y);
+      const double n_a = static_cast<double>(std::max<uint64_t>(a.pixel(x, y).samples, 1));
+      const double n_b = static_cast<double>(std::max<uint64_t>(b.pixel(x, y).samples, 1));
+      for (int c = 0; c < 3; ++c) {
+        const double se = std::sqrt(std::max(var_a[c], floor) / n_a +
+                                    std::max(b_factor * b_factor * var_b[c], floor) / n_b);
+        const double z = std::fabs(mean_a[c] - b_factor * mean_b[c]) / se;
+        out.worst_z = std::max(out.worst_z, z);
+        if (stats::normal_two_sided_p(z) > alpha) ++passed;
+      }
+    }
+  }
+  out.pass_fraction = static_cast<double>(passed) / static_cast<double>(tests);
+  return out;
+}
+
+double max_relative_difference(const Film& a, const Film& b, double b_factor) {
+  double image_mean = 0.0;
+  for (int y = 0; y < b.height(); ++y)
+    for (int x = 0; x < b.width(); ++x) {
+      const dvec3 m = b.mean(x, y);
+      image_mean += std::fabs(b_factor) * (std::fabs(m.x) + std::fabs(m.y) + std::fabs(m.z));
+    }
+  image_mean /= 3.0 * static_cast<double>(b.pixel_count());
+  const double floor = 1e-3 * image_mean;
+  double worst = 0.0;
+  for (int y = 0; y < a.height(); ++y)
+    for (int x = 0; x < a.width(); ++x) {
+      const dvec3 mean_a = a.mean(x, y), mean_b = b_factor * b.mean(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double d = std::fabs(mean_a[c] - mean_b[c]) / (std::fabs(mean_b[c]) + floor);
+        worst = std::max(worst, std::isfinite(d) ? d : 1e300);
+      }
+    }
+  return worst;
+}
+
+FilmMean film_mean(const Film& film, int channel) {
+  double sum = 0.0, sum_sq = 0.0;
+  uint64_t n = 0;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) {
+      const PixelAccumulator& p = film.pixel(x, y);
+      sum += p.sum[channel];
+      sum_sq += p.sum_of_squares[channel];
+      n += p.samples;
+    }
+  FilmMean out;
+  if (n == 0) return out;
+  const double count = static_cast<double>(n);
+  out.mean = sum / count;
+  const double variance = n > 1 ? (sum_sq - sum * sum / count) / (count - 1.0) : 0.0;
+  out.standard_error = std::sqrt(std::max(variance, 0.0) / count);
+  return out;
+}
+
+namespace {
+
+vec3 affine(const vec3& p, double scale, const dvec3& translation) {
+  return vec3(scale * dvec3(p) + translation);
+}
+
+void transform_shape(Shape& shape, double scale, const dvec3& translation) {
+  if (shape.kind == ShapeKind::Sphere) {
+    shape.sphere.center = affine(shape.sphere.center, scale, translation);
+    shape.sphere.radius = static_cast<float>(scale * shape.sphere.radius);
+  } else {
+    for (vec3& p : shape.mesh.positions) p = affine(p, scale, translation);
+  }
+}
+
+}  // namespace
+
+Scene transformed_scene(const Scene& scene, double scale, const dvec3& translation) {
+  Scene out = scene;
+  out.camera.position = affine(scene.camera.position, scale, translation);
+  for (Shape& shape : out.shapes) transform_shape(shape, scale, translation);
+  // Instances: world = S·M·object, composed in double.
+  for (Instance& instance : out.instances) {
+    glm::dmat4 m(instance.object_to_world);
+    glm::dmat4 s(scale);
+    s[3] = glm::dvec4(translation, 1.0);
+    instance.object_to_world = mat4(s * m);
+  }
+  for (PointLight& light : out.point_lights) {
+    light.position = affine(light.position, scale, translation);
+    light.intensity = Color(scale * scale * dvec3(light.intensity));
+  }
+  return out;
+}
+
+Scene scaled_emitters(const Scene& scene, double factor) {
+  Scene out = scene;
+  const auto scale = [factor](Color& c) { c = Color(factor * dvec3(c)); };
+  for (Shape& shape : out.shapes) scale(shape.emission);
+  for (Prototype& prototype : out.prototypes)
+    for (Shape& shape : prototype.shapes) scale(shape.emission);
+  for (PointLight& light : out.point_lights) scale(light.intensity);
+  for (DirectionalLight& light : out.directional_lights) scale(light.irradiance);
+  scale(out.background);
+  return out;
+}
+
+Scene load_stress_scene(const StressContext& context, const std::string& file_name) {
+  return load_scene(context.scenes_folder / "stress" / file_name);
+}
+
+}  // namespace gibench

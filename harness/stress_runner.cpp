@@ -1,0 +1,97 @@
+#include "harness/stress_runner.h"
+
+#include <chrono>
+#include <cstdio>
+
+#include "algorithms/registry.h"
+#include "common/input_error.h"
+#include "common/nearest_name.h"
+
+namespace gibench {
+
+namespace {
+
+void check_case_names(const std::vector<std::string>& wanted) {
+  std::vector<std::string> names;
+  for (const StressCase& c : stress_cases()) names.push_back(c.name);
+  for (const std::string& name : wanted) {
+    if (std::find(names.begin(), names.end(), name) != names.end()) continue;
+    std::string listed;
+    for (const auto& n : names) listed += (listed.empty() ? "" : ", ") + n;
+    throw InputError("--case", name,
+                     "unknown stress case" + did_you_mean(name, names) + "; cases: " + listed);
+  }
+}
+
+StressRow run_one(const StressCase& c, const StressContext& context, const std::string& algorithm,
+                  bool mutate) {
+  StressRow row{c.name, c.family, c.criterion, algorithm, {}, 0.0};
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    row.outcome = c.run(context, algorithm);
+  } catch (const std::exception& e) {
+    // A case that throws where it should have rendered has failed, with the reason.
+    row.outcome.status = StressStatus::Fail;
+    row.outcome.figure_name = "run";
+    row.outcome.detail = std::string("run failed: ") + e.what();
+  }
+  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (!mutate && row.outcome.status == StressStatus::Fail) {
+    const auto limit = c.known_limits.find(algorithm);
+    if (limit != c.known_limits.end()) {
+      row.outcome.status = StressStatus::KnownLimit;
+      row.outcome.detail = limit->second + " [" + row.outcome.detail + "]";
+    }
+  }
+  return row;
+}
+
+}  // namespace
+
+std::vector<StressRow> run_stress_cases(const StressOptions& options) {
+  check_case_names(options.cases);
+  std::vector<std::string> algorithms;
+  if (options.algorithm) {
+    algorithms.push_back(find_algorithm(*options.algorithm).info().name);
+  } else {
+    for (const AlgorithmEntry& entry : algorithm_table()) algorithms.push_back(entry.info().name);
+  }
+  StressContext context;
+  context.scenes_folder = options.scenes_folder;
+  context.mutate = options.mutate;
+  context.seed = options.seed;
+
+  std::vector<StressRow> rows;
+  for (const StressCase& c : stress_cases()) {
+    if (!options.cases.empty() &&
+        std::find(options.cases.begin(), options.cases.end(), c.name) == options.cases.end())
+      continue;
+    if (!c.scene) {
+      rows.push_back(run_one(c, context, "", options.mutate));
+      std::fprintf(stderr, "stress: %s done\n", c.name.c_str());
+      continue;
+    }
+    // The scene decides who can model the case; a broken stress scene is a bad install.
+    const FeatureSet required = required_features(c.scene(context));
+    for (const std::string& algorithm : algorithms) {
+      if (!c.only_algorithms.empty() &&
+          std::find(c.only_algorithms.begin(), c.only_algorithms.end(), algorithm) ==
+              c.only_algorithms.end())
+        continue;
+      const FeatureSet missing = required.missing_from(find_algorithm(algorithm).info().supported);
+      if (!missing.empty()) {
+        StressRow row{c.name, c.family, c.criterion, algorithm, {}, 0.0};
+        row.outcome.status = StressStatus::NotApplicable;
+        row.outcome.detail = "lacks " + join_feature_names(missing);
+        rows.push_back(row);
+        continue;
+      }
+      rows.push_back(run_one(c, context, algorithm, options.mutate));
+      std::fprintf(stderr, "stress: %s / %s done (%.1f s)\n", c.name.c_str(), algorithm.c_str(),
+                   rows.back().seconds);
+    }
+  }
+  return rows;
+}
+
+}  // namespace gibench
