@@ -25,8 +25,7 @@ Ray Camera::generate_ray(float x, float y) const {
   // s − C formed without C: with the camera far from the origin (|C| = 1e7, where the float
   // spacing is 1) the world-space image-plane point would round to whole units and the
   // directions with it (found by `gibench stress`, scale sweep at 1e6 and 1e7).
-  ray.direction =
-      glm::normalize(corner_offset_ + (x * delta_u_) * u_ - (y * delta_v_) * v_);
+  ray.direction = glm::normalize(corner_offset_ + (x * delta_u_) * u_ - (y * delta_v_) * v_);
   return ray;
 }
 

@@ -25,7 +25,8 @@ void prepare_output_folder(const fs::path& out) {
   if (fs::exists(out, error) && !fs::is_directory(out, error))
     throw InputError("--out", out.string(), "exists and is not a folder");
   fs::create_directories(out, error);
-  if (error) throw InputError("--out", out.string(), "cannot create the folder: " + error.message());
+  if (error)
+    throw InputError("--out", out.string(), "cannot create the folder: " + error.message());
 }
 
 json row_json(const StressRow& row) {
@@ -50,7 +51,8 @@ int stress_command(const StressOptions& options) {
   prepare_output_folder(options.out);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<StressRow> rows = run_stress_cases(options);
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   json report;
   report["schema"] = "gibench-stress/1";
@@ -72,7 +74,7 @@ int stress_command(const StressOptions& options) {
     if (options.mutate && status == StressStatus::Pass) ++missed;
     std::string note = row.outcome.threshold;
     if (options.mutate)
-      note = status == StressStatus::Pass ? "MISSED (the broken input passed)"
+      note = status == StressStatus::Pass            ? "MISSED (the broken input passed)"
              : status == StressStatus::NotApplicable ? ""
                                                      : "caught";
     if (status == StressStatus::NotApplicable) note = row.outcome.detail;

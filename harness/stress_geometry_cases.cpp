@@ -26,8 +26,8 @@ Shape quad(const vec3& p0, const vec3& p1, const vec3& p2, const vec3& p3, uint3
   return s;
 }
 
-CameraDesc camera(const vec3& position, const vec3& direction, const vec3& up,
-                  float tan_half_fov, int size) {
+CameraDesc camera(const vec3& position, const vec3& direction, const vec3& up, float tan_half_fov,
+                  int size) {
   CameraDesc c;
   c.position = position;
   c.direction = glm::normalize(direction);
@@ -73,7 +73,8 @@ StressOutcome run_thin_shell(const StressContext& context, const std::string& al
   // Mutation: the inner surface missing, as a fixed epsilon larger than 1e-5 skips it.
   if (context.mutate) thin.shapes.erase(thin.shapes.begin() + 1);
   const Film reference = stress_render(thick, algorithm, context.seed).film;
-  return z_test_outcome(compare_films(stress_render(thin, algorithm, context.seed).film, reference));
+  return z_test_outcome(
+      compare_films(stress_render(thin, algorithm, context.seed).film, reference));
 }
 
 // --- grazing camera over a large plane ----------------------------------------------------
@@ -89,14 +90,13 @@ Scene grazing_scene(const StressContext&) {
   white.albedo = Color(0.5f);
   scene.materials.push_back(white);
   const float r = 5e5f;
-  scene.shapes.push_back(
-      quad(vec3(-r, 0, -r), vec3(-r, 0, r), vec3(r, 0, r), vec3(r, 0, -r), 0));
+  scene.shapes.push_back(quad(vec3(-r, 0, -r), vec3(-r, 0, r), vec3(r, 0, r), vec3(r, 0, -r), 0));
   DirectionalLight light;
   light.direction = vec3(0.0f, -1.0f, 0.0f);
   light.irradiance = Color(2.0f * kPi);
   scene.directional_lights.push_back(light);
-  scene.camera = camera(vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, -0.2f, 1.0f), vec3(0.0f, 1.0f, 0.0f),
-                        0.3f, 32);
+  scene.camera =
+      camera(vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, -0.2f, 1.0f), vec3(0.0f, 1.0f, 0.0f), 0.3f, 32);
   scene.metadata.name = "stress-grazing-plane";
   return scene;
 }
@@ -106,10 +106,10 @@ StressOutcome run_grazing_plane(const StressContext& context, const std::string&
   const StressRender render = stress_render(scene, algorithm, context.seed);
   // Mutation (a wrong light): tilted by 60°, so cos θ = 0.5 where 1 is expected.
   if (context.mutate) {
-    scene.directional_lights[0].direction =
-        glm::normalize(vec3(0.0f, -0.5f, std::sqrt(0.75f)));
+    scene.directional_lights[0].direction = glm::normalize(vec3(0.0f, -0.5f, std::sqrt(0.75f)));
   }
-  const StressRender judged = context.mutate ? stress_render(scene, algorithm, context.seed) : render;
+  const StressRender judged =
+      context.mutate ? stress_render(scene, algorithm, context.seed) : render;
   // A pixel is judged when all four corner rays meet the plane well inside its edge
   // (expected 1) or all four point above the horizon (expected 0); the rest are mixed.
   const Camera cam(scene.camera);
@@ -141,8 +141,8 @@ StressOutcome run_grazing_plane(const StressContext& context, const std::string&
   out.figure = worst;
   out.threshold = "<= 1e-4";
   out.status = worst <= 1e-4 ? StressStatus::Pass : StressStatus::Fail;
-  out.detail = fmt::format("{} pixels judged, {} at under 1.1 degrees to the plane",
-                           judged_pixels, grazing_pixels);
+  out.detail = fmt::format("{} pixels judged, {} at under 1.1 degrees to the plane", judged_pixels,
+                           grazing_pixels);
   return out;
 }
 
@@ -160,15 +160,14 @@ Scene point_light_scene(const StressContext&) {
   white.name = "white";
   white.albedo = Color(0.5f);
   scene.materials.push_back(white);
-  scene.shapes.push_back(
-      quad(vec3(-1, 0, -1), vec3(-1, 0, 1), vec3(1, 0, 1), vec3(1, 0, -1), 0));
+  scene.shapes.push_back(quad(vec3(-1, 0, -1), vec3(-1, 0, 1), vec3(1, 0, 1), vec3(1, 0, -1), 0));
   PointLight light;
   light.position = vec3(0.0f, kLightHeight, 0.0f);
-  light.intensity = Color(1e-8f);  // peak radiance ρ/π · I / h² ≈ 0.16
+  light.intensity = Color(6e-7f);  // peak radiance ρ/π · I / h² ≈ 10
   scene.point_lights.push_back(light);
   // Looking straight down from 0.01: the image covers [-2e-3, 2e-3]² of the plane.
-  scene.camera = camera(vec3(0.0f, 0.01f, 0.0f), vec3(0.0f, -1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f),
-                        0.2f, 32);
+  scene.camera =
+      camera(vec3(0.0f, 0.01f, 0.0f), vec3(0.0f, -1.0f, 0.0f), vec3(0.0f, 0.0f, 1.0f), 0.2f, 32);
   scene.metadata.name = "stress-point-light-near-surface";
   return scene;
 }
@@ -196,7 +195,8 @@ StressOutcome run_point_light_near_surface(const StressContext& context,
   double worst_z = 0.0;
   for (int y = 0; y < film.height(); ++y) {
     for (int x = 0; x < film.width(); ++x) {
-      const glm::dvec2 a = plane_point(float(x), float(y)), b = plane_point(float(x + 1), float(y + 1));
+      const glm::dvec2 a = plane_point(float(x), float(y)),
+                       b = plane_point(float(x + 1), float(y + 1));
       const double omega = rectangle_solid_angle(b.x, b.y, h) - rectangle_solid_angle(a.x, b.y, h) -
                            rectangle_solid_angle(b.x, a.y, h) + rectangle_solid_angle(a.x, a.y, h);
       const double area = (b.x - a.x) * (b.y - a.y);
@@ -211,15 +211,15 @@ StressOutcome run_point_light_near_surface(const StressContext& context,
     }
   }
   FilmComparison comparison;
-  comparison.pass_fraction = static_cast<double>(passed) / static_cast<double>(film.pixel_count() * 3);
+  comparison.pass_fraction =
+      static_cast<double>(passed) / static_cast<double>(film.pixel_count() * 3);
   comparison.worst_z = worst_z;
   return z_test_outcome(comparison);
 }
 
 // --- degenerate and sliver triangles; coincident coplanar quads ---------------------------
 
-StressOutcome run_degenerate_triangles(const StressContext& context,
-                                       const std::string& algorithm) {
+StressOutcome run_degenerate_triangles(const StressContext& context, const std::string& algorithm) {
   Scene scene = load_stress_scene(context, "degenerate-triangles.json");
   // Mutation: the floor's two real triangles dropped, leaving only the broken ones.
   if (context.mutate) {
@@ -235,13 +235,15 @@ StressOutcome run_degenerate_triangles(const StressContext& context,
 
 StressOutcome run_coplanar_quads(const StressContext& context, const std::string& algorithm) {
   Scene scene = load_stress_scene(context, "coplanar-quads.json");
-  // Mutation: one of the coincident copies black, so whichever copy a ray hits shows.
+  // Mutation: two of the three coincident copies black; Embree reports one copy
+  // consistently, so the mutation shows unless that is the third.
   if (context.mutate) {
     Material black;
     black.name = "black";
     black.albedo = Color(0.0f);
     scene.materials.push_back(black);
-    scene.shapes[1].material = static_cast<uint32_t>(scene.materials.size() - 1);
+    scene.shapes[0].material = static_cast<uint32_t>(scene.materials.size() - 1);
+    scene.shapes[1].material = scene.shapes[0].material;
   }
   return z_test_outcome(compare_films(stress_render(scene, algorithm, context.seed).film,
                                       scale_base_film(context, algorithm)));
@@ -286,25 +288,29 @@ Scene coplanar_scene(const StressContext& context) {
 }  // namespace
 
 void add_geometry_cases(std::vector<StressCase>& cases) {
-  cases.push_back({"concentric-spheres", "geometry",
+  cases.push_back({"concentric-spheres",
+                   "geometry",
                    "emitter of radius 1 inside a diffuse shell of radius 1 + 4e-5: no light "
                    "leaks out (image exactly black)",
                    concentric_scene,
                    {},
                    run_concentric_spheres});
-  cases.push_back({"thin-glass-shell", "geometry",
+  cases.push_back({"thin-glass-shell",
+                   "geometry",
                    "glass shell 1e-5 thick renders like the same shell 1e-3 thick (Z-test)",
                    shell_scene,
                    {},
                    run_thin_shell});
-  cases.push_back({"grazing-plane", "geometry",
+  cases.push_back({"grazing-plane",
+                   "geometry",
                    "camera 1 above a 1e6-wide plane up to its horizon: every pixel fully on the "
                    "plane is the analytic 1, every pixel above the horizon 0 (|error| <= 1e-4)",
                    grazing_scene,
                    {},
                    run_grazing_plane});
   cases.push_back(
-      {"point-light-1e-4", "geometry",
+      {"point-light-1e-4",
+       "geometry",
        "point light 1e-4 above a plane: pixels match the closed-form rho/pi I Omega/A (Z-test)",
        point_light_scene,
        {},
@@ -312,19 +318,22 @@ void add_geometry_cases(std::vector<StressCase>& cases) {
        {{"radiosity",
          "radiosity shows one flat radiosity per patch (64 patches on the 2x2 plane, each 0.25 "
          "wide), which cannot resolve a 1/r^3 peak 1e-4 wide: meshing bias by design"}}});
-  cases.push_back({"degenerate-triangles", "geometry",
+  cases.push_back({"degenerate-triangles",
+                   "geometry",
                    "zero-area and 1e7-aspect sliver triangles in the floor mesh: no NaN, image "
                    "matches the clean floor (Z-test)",
                    degenerate_scene,
                    {},
                    run_degenerate_triangles});
-  cases.push_back({"coplanar-quads", "geometry",
+  cases.push_back({"coplanar-quads",
+                   "geometry",
                    "floor given three times, exactly coincident: image matches a single floor "
                    "(Z-test)",
                    coplanar_scene,
                    {},
                    run_coplanar_quads});
-  cases.push_back({"far-away-1e11", "loader",
+  cases.push_back({"far-away-1e11",
+                   "loader",
                    "geometry 1e11 from the origin is refused with a message naming the shape and "
                    "the limit",
                    nullptr,

@@ -23,11 +23,11 @@ std::map<std::string, std::string> stress_settings(const std::string& algorithm)
 }
 
 int stress_passes(const std::string& algorithm) {
-  if (algorithm == "sppm") return 8;
-  if (algorithm == "radiosity") return 8;
-  if (algorithm == "whitted") return 4;
-  if (algorithm == "photon") return 4;
-  return 16;
+  if (algorithm == "sppm") return 32;
+  if (algorithm == "radiosity") return 16;
+  if (algorithm == "whitted") return 16;
+  if (algorithm == "photon") return 16;
+  return 64;
 }
 
 PreparedAlgorithm::PreparedAlgorithm(const Scene& scene, const std::string& algorithm,
@@ -49,9 +49,13 @@ PreparedAlgorithm::~PreparedAlgorithm() {
   view_.reset();
 }
 
-void PreparedAlgorithm::advance(Film& film, int passes) { algorithm_->advance(film, passes); }
+void PreparedAlgorithm::advance(Film& film, int passes) {
+  algorithm_->advance(film, passes);
+}
 
-nlohmann::json PreparedAlgorithm::stats() const { return algorithm_->stats(); }
+nlohmann::json PreparedAlgorithm::stats() const {
+  return algorithm_->stats();
+}
 
 const Film& scale_base_film(const StressContext& context, const std::string& algorithm) {
   auto& films = *context.shared_films;
@@ -80,8 +84,7 @@ StressRender stress_render(const Scene& scene, const std::string& algorithm, uin
   return out;
 }
 
-FilmComparison compare_films(const Film& a, const Film& b, double b_factor,
-                             double variance_floor) {
+FilmComparison compare_films(const Film& a, const Film& b, double b_factor, double variance_floor) {
   const size_t tests = a.pixel_count() * 3;
   const double alpha = stats::sidak_alpha(0.01, tests);
   const double floor = variance_floor * b_factor * b_factor;

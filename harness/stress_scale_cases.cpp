@@ -76,8 +76,8 @@ StressOutcome run_translation(const StressContext& context, const std::string& a
   // Along a diagonal, so every coordinate is 1e6 away; 1e6 + any multiple of 1/16 in the
   // scene's range is exact in float, so the translated scene is the same scene.
   parts.push_back(compare_variant(context, algorithm,
-                                  variant_of(base, 1.0, dvec3(1e6), context.mutate), "+1e6",
-                                  worst, worst_label));
+                                  variant_of(base, 1.0, dvec3(1e6), context.mutate), "+1e6", worst,
+                                  worst_label));
   return z_outcome(worst, worst_label, std::move(parts));
 }
 
@@ -97,8 +97,8 @@ StressOutcome run_emitter_scaling(const StressContext& context, const std::strin
     // Mutation (a wrong scale): expect the image scaled by 1.001 × the factor.
     const double expected = context.mutate ? 1.001 * factor : factor;
     const double difference = max_relative_difference(render.film, reference, expected);
-    out.parts.push_back({{"variant", fmt::format("emitters x{:g}", factor)},
-                         {"relative_difference", difference}});
+    out.parts.push_back(
+        {{"variant", fmt::format("emitters x{:g}", factor)}, {"relative_difference", difference}});
     if (difference >= out.figure) {
       out.figure = difference;
       out.detail = fmt::format("worst: emitters x{:g}", factor);
@@ -115,18 +115,21 @@ Scene base_scene(const StressContext& context) {
 }  // namespace
 
 void add_scale_cases(std::vector<StressCase>& cases) {
-  cases.push_back({"scale-sweep", "scale",
+  cases.push_back({"scale-sweep",
+                   "scale",
                    "scene and camera scaled by 10^k, k = -4..7: image matches scale 1 (per-pixel "
                    "Z-test, Sidak alpha = 0.01, >= 99.75% pass)",
                    base_scene,
                    {},
                    run_scale_sweep});
-  cases.push_back({"translate-1e6", "scale",
+  cases.push_back({"translate-1e6",
+                   "scale",
                    "scene and camera translated by (1e6, 1e6, 1e6): image matches (Z-test)",
                    base_scene,
                    {},
                    run_translation});
-  cases.push_back({"emitters-1e8-1e-8", "scale",
+  cases.push_back({"emitters-1e8-1e-8",
+                   "scale",
                    "every emitter scaled by 1e8 and 1e-8: the image scales exactly (relative "
                    "difference <= 1e-5)",
                    base_scene,

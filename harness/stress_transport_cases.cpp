@@ -111,12 +111,14 @@ StressOutcome run_extreme_ior(const StressContext& context, const std::string& a
         for (int c = 0; c < 3; ++c) {
           // The variance floor is 1e-6 here, not 1e-4: the answer is exact, and with n = 16
           // the 1e-4 floor would accept a 5% error.
-          const double z = std::fabs(mean[c] - expected) / std::sqrt(std::max(variance[c], 1e-6) / n);
+          const double z =
+              std::fabs(mean[c] - expected) / std::sqrt(std::max(variance[c], 1e-6) / n);
           if (stats::normal_two_sided_p(z) > alpha) ++passed;
           worst_error = std::max(worst_error, std::fabs(mean[c] - expected));
         }
       }
-    const double fraction = static_cast<double>(passed) / static_cast<double>(film.pixel_count() * 3);
+    const double fraction =
+        static_cast<double>(passed) / static_cast<double>(film.pixel_count() * 3);
     out.parts.push_back({{"ior", ior}, {"pass_fraction", fraction}, {"worst_error", worst_error}});
     if (fraction <= out.figure) {
       out.figure = fraction;
@@ -164,55 +166,93 @@ StressOutcome run_million_samples(const StressContext& context, const std::strin
     naive += static_cast<float>(value);
   }
   const double expected = reference.value() / kSamples;
-  const double got = context.mutate ? static_cast<double>(naive) / kSamples : accumulated.mean(0, 0).x;
+  const double got =
+      context.mutate ? static_cast<double>(naive) / kSamples : accumulated.mean(0, 0).x;
   StressOutcome out;
   out.figure_name = "relative error of the film mean against the compensated sum";
   out.figure = std::fabs(got - expected) / std::fabs(expected);
   out.threshold = "<= 1e-12";
   out.status = out.figure <= 1e-12 ? StressStatus::Pass : StressStatus::Fail;
-  out.detail = fmt::format("mean {:.9g} over {} samples; a float accumulator is off by {:.2g}",
-                           expected, kSamples,
-                           std::fabs(static_cast<double>(naive) / kSamples - expected) /
-                               std::fabs(expected));
+  out.detail = fmt::format(
+      "mean {:.9g} over {} samples; a float accumulator is off by {:.2g}", expected, kSamples,
+      std::fabs(static_cast<double>(naive) / kSamples - expected) / std::fabs(expected));
   return out;
 }
 
 // --- radiosity at ρ → 1 and with a single patch -------------------------------------------
 
+// One emitting quad of one patch filling the view: F_11 = 0 for a flat patch, so B = E and
+// every pixel shows Le = 1 exactly (nothing to divide by zero, no interreflection to solve).
+Scene single_patch_scene() {
+  Scene scene;
+  Material white;
+  white.name = "white";
+  white.albedo = Color(0.5f);
+  scene.materials.push_back(white);
+  Shape quad;
+  quad.kind = ShapeKind::Mesh;
+  quad.json_path = "stress single patch";
+  quad.mesh.positions = {vec3(-2, -2, 0), vec3(-2, 2, 0), vec3(2, 2, 0), vec3(2, -2, 0)};
+  quad.mesh.triangles = {{0, 1, 2}, {0, 2, 3}};
+  quad.emission = Color(1.0f);  // front side (p1 − p0) × (p2 − p0) = −z, towards the camera
+  scene.shapes.push_back(quad);
+  CameraDesc& c = scene.camera;
+  c.position = vec3(0.0f, 0.0f, -2.0f);
+  c.direction = vec3(0.0f, 0.0f, 1.0f);
+  c.top = c.right = 0.5f;
+  c.bottom = c.left = -0.5f;
+  c.width = c.height = 8;
+  return scene;
+}
+
 StressOutcome run_radiosity_limit(const StressContext& context, const std::string& algorithm) {
   StressOutcome out;
-  out.figure_name = "largest relative error of the image mean against Le/(1 - rho)";
+  out.figure_name = "largest relative error of the image mean";
   out.figure = 0.0;
-  // ρ = 0.999: progressive shooting would need ~7000 rounds to bring the unshot power to
-  // 1e-3; Cohen's ambient term (Cohen et al. 1988, §4) stands for the unshot light, exact in a
-  // closed sphere where every form factor is A_j / A. One patch: F_11 = 1, so B = E / (1 − ρ)
-  // up to the convergence threshold 1e-3.
+  // ρ = 0.999 (expected Le/(1 − ρ) = 1000): progressive shooting needs ~7000 rounds to bring
+  // the unshot power to 1e-3 of its start; Cohen's ambient term (Cohen et al. 1988, eq. 7)
+  // stands for the unshot light and is exact in a closed sphere, where every form factor
+  // is A_j / A. One patch: B = E exactly.
   struct Variant {
-    float albedo;
+    Scene scene;
     std::map<std::string, std::string> settings;
-    double tolerance;
+    double expected, tolerance;
     std::string label;
   };
+  // Mutation: the expectations for an albedo 0.1% lower and an emission 0.1% higher.
+  const double rho = context.mutate ? 0.998 : 0.999;
   const std::vector<Variant> variants = {
-      {0.999f, {{"patches", "64"}, {"ambient_correction", "true"}}, 1e-2, "rho 0.999, 64 patches"},
-      {0.5f, {{"patches", "1"}}, 2e-3, "rho 0.5, 1 patch"},
+      {furnace(context, 0.999f, 8),
+       {{"patches", "64"}, {"ambient_correction", "true"}},
+       1.0 / (1.0 - rho),
+       1e-2,
+       "rho 0.999, 64 patches, ambient term"},
+      {single_patch_scene(),
+       {{"patches", "1"}},
+       context.mutate ? 1.001 : 1.0,
+       1e-6,
+       "one quad, one patch"},
   };
-  out.threshold = "<= 1e-2 (rho 0.999) and <= 2e-3 (1 patch)";
+  out.threshold = "<= 1e-2 (rho 0.999) and <= 1e-6 (one patch)";
   bool all = true;
+  double worst_ratio = -1.0;
   for (const Variant& v : variants) {
-    // Mutation: the expectation for an albedo 0.1% lower.
-    const double rho = context.mutate ? v.albedo - 0.001 : v.albedo;
-    const Scene scene = furnace(context, v.albedo, 8);
-    const StressRender render = stress_render(scene, algorithm, context.seed, v.settings);
-    const double expected = 1.0 / (1.0 - rho);
-    const double error = std::fabs(film_mean(render.film, 0).mean - expected) / expected;
-    out.parts.push_back({{"variant", v.label}, {"relative_error", error},
-                         {"seconds", render.seconds}});
+    const StressRender render = stress_render(v.scene, algorithm, context.seed, v.settings);
+    const double mean = film_mean(render.film, 0).mean;
+    const double error = std::fabs(mean - v.expected) / v.expected;
+    out.parts.push_back({{"variant", v.label},
+                         {"image_mean", mean},
+                         {"expected", v.expected},
+                         {"relative_error", error},
+                         {"seconds", render.seconds},
+                         {"relative_residual", render.stats.value("relative_residual", -1.0)}});
     all = all && error <= v.tolerance;
-    if (error / v.tolerance >= out.figure / 1e-2) {
-      out.detail = fmt::format("worst: {} ({:.3g}, {:.2f} s)", v.label, error, render.seconds);
+    if (error / v.tolerance > worst_ratio) {
+      worst_ratio = error / v.tolerance;
+      out.figure = error;
+      out.detail =
+          fmt::format("worst: {}: image mean {:.6g}, expected {:.6g}", v.label, mean, v.expected);
     }
-    out.figure = std::max(out.figure, error);
   }
   out.status = all ? StressStatus::Pass : StressStatus::Fail;
   return out;
@@ -257,8 +297,7 @@ StressOutcome run_too_many_photons(const StressContext& context, const std::stri
   // Ten times what the machine could hold (at least 1e9), so the estimate must refuse it;
   // the mutation asks for 1000 photons, which must not be refused.
   const uint64_t available = available_memory_bytes();
-  const uint64_t too_many =
-      std::max<uint64_t>(1000000000, 10 * (available / kPhotonPeakBytes + 1));
+  const uint64_t too_many = std::max<uint64_t>(1000000000, 10 * (available / kPhotonPeakBytes + 1));
   const std::string count = context.mutate ? "1000" : std::to_string(too_many);
   StressOutcome out;
   out.figure_name = "refused up front with the estimate (1) or not (0)";
@@ -281,8 +320,12 @@ StressOutcome run_too_many_photons(const StressContext& context, const std::stri
   return out;
 }
 
-Scene furnace_scene(const StressContext& context) { return furnace(context, 0.999f, 16); }
-Scene glass_scene(const StressContext&) { return glass_furnace(4.0f); }
+Scene furnace_scene(const StressContext& context) {
+  return furnace(context, 0.999f, 16);
+}
+Scene glass_scene(const StressContext&) {
+  return glass_furnace(4.0f);
+}
 Scene base_scene(const StressContext& context) {
   return load_stress_scene(context, "scale-base.json");
 }
@@ -290,13 +333,15 @@ Scene base_scene(const StressContext& context) {
 }  // namespace
 
 void add_transport_cases(std::vector<StressCase>& cases) {
-  cases.push_back({"furnace-0.999-unlimited", "transport",
+  cases.push_back({"furnace-0.999-unlimited",
+                   "transport",
                    "closed furnace, albedo 0.999, max_bounces = -1: image mean = 1000 (Z-test), "
                    "in under 60 s",
                    furnace_scene,
                    {"path"},
                    run_deep_furnace});
-  cases.push_back({"ior-1.0001-and-4", "transport",
+  cases.push_back({"ior-1.0001-and-4",
+                   "transport",
                    "glass sphere of index 1.0001 and 4 under a uniform sky of 1: every pixel 1 "
                    "(per-pixel Z-test)",
                    glass_scene,
@@ -306,24 +351,28 @@ void add_transport_cases(std::vector<StressCase>& cases) {
                      "Whitted truncates the ray tree at max_depth = 16 and at weights below "
                      "min_contribution = 1e-3 (biased by design); at n = 4 most light is "
                      "trapped inside for many more bounces"}}});
-  cases.push_back({"million-samples-one-pixel", "transport",
+  cases.push_back({"million-samples-one-pixel",
+                   "transport",
                    "1e6 samples in one pixel: film mean = Neumaier-compensated sum (relative "
                    "<= 1e-12)",
                    base_scene,
                    {"path"},
                    run_million_samples});
-  cases.push_back({"radiosity-rho-0.999-and-one-patch", "solver",
-                   "sphere furnace: rho 0.999 with the ambient term within 1%, one patch within "
-                   "0.2% of Le/(1 - rho)",
+  cases.push_back({"radiosity-rho-0.999-and-one-patch",
+                   "solver",
+                   "sphere furnace at rho 0.999 with the ambient term within 1% of Le/(1 - rho); "
+                   "a single patch shows exactly B = E",
                    furnace_scene,
                    {"radiosity"},
                    run_radiosity_limit});
-  cases.push_back({"one-photon", "solver",
+  cases.push_back({"one-photon",
+                   "solver",
                    "photon maps from a single photon: a finite, non-negative image",
                    base_scene,
                    {"photon", "sppm"},
                    run_one_photon});
-  cases.push_back({"photons-beyond-memory", "solver",
+  cases.push_back({"photons-beyond-memory",
+                   "solver",
                    "more photons than memory holds: refused up front naming the estimate and "
                    "the available memory",
                    base_scene,

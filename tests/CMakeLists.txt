@@ -34,3 +34,8 @@ gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
+
+# gibench stress (docs/stress.md): every case against every algorithm, and every mutation.
+add_test(NAME stress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress_test.sh $<TARGET_FILE:gibench>
+         ${CMAKE_CURRENT_SOURCE_DIR}/stress_expected.txt)
+set_tests_properties(stress PROPERTIES TIMEOUT 600)

@@ -91,28 +91,27 @@ TracedPhotons trace_photons(const SceneView& view, const PhotonSource& source,
   const uint64_t chunks = (count + kChunk - 1) / kChunk;
   std::vector<std::vector<Photon>> per_chunk(chunks);
   std::vector<uint64_t> rays(chunks, 0);
-  tbb::parallel_for(tbb::blocked_range<uint64_t>(0, chunks, 1),
-                    [&](const tbb::blocked_range<uint64_t>& range) {
-                      FlushDenormalsGuard guard;
-                      for (uint64_t c = range.begin(); c != range.end(); ++c) {
-                        const uint64_t end = std::min(count, (c + 1) * kChunk);
-                        for (uint64_t i = c * kChunk; i < end; ++i) {
-                          Sampler sampler(options.seed, i, options.pass, options.stream);
-                          EmittedPhoton emitted;
-                          if (!source.emit(i, sampler, emitted)) continue;
-                          trace_one(view, emitted, sampler, options, per_chunk[c], rays[c]);
-                        }
-                        const uint64_t total = stored += per_chunk[c].size();
-                        if (total > storage_limit)
-                          throw InputError(
-                              "photon tracing", "",
-                              "more than " + std::to_string(storage_limit) +
-                                  " photons stored (each needs up to " +
-                                  std::to_string(kPhotonPeakBytes) +
-                                  " bytes while the map is built): more than the available "
-                                  "memory; emit fewer photons or limit max_bounces");
-                      }
-                    });
+  tbb::parallel_for(
+      tbb::blocked_range<uint64_t>(0, chunks, 1), [&](const tbb::blocked_range<uint64_t>& range) {
+        FlushDenormalsGuard guard;
+        for (uint64_t c = range.begin(); c != range.end(); ++c) {
+          const uint64_t end = std::min(count, (c + 1) * kChunk);
+          for (uint64_t i = c * kChunk; i < end; ++i) {
+            Sampler sampler(options.seed, i, options.pass, options.stream);
+            EmittedPhoton emitted;
+            if (!source.emit(i, sampler, emitted)) continue;
+            trace_one(view, emitted, sampler, options, per_chunk[c], rays[c]);
+          }
+          const uint64_t total = stored += per_chunk[c].size();
+          if (total > storage_limit)
+            throw InputError("photon tracing", "",
+                             "more than " + std::to_string(storage_limit) +
+                                 " photons stored (each needs up to " +
+                                 std::to_string(kPhotonPeakBytes) +
+                                 " bytes while the map is built): more than the available "
+                                 "memory; emit fewer photons or limit max_bounces");
+        }
+      });
   TracedPhotons out;
   out.emitted = count;
   size_t total = 0;

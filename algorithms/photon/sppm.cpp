@@ -25,7 +25,8 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
       Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
       Feature::ShadingNormals,  Feature::DeltaLightCaustics};
   info.settings = {
-      SettingSpec::integer("photons_per_pass", 100000, 1, 1000000000000, "photons emitted per pass"),
+      SettingSpec::integer("photons_per_pass", 100000, 1, 1000000000000,
+                           "photons emitted per pass"),
       SettingSpec::real("initial_radius", 0.01, 1e-7, 1.0,
                         "starting gather radius, as a fraction of the scene's bounding radius"),
       SettingSpec::real("alpha", 2.0 / 3.0, 0.01, 0.99,
