@@ -296,6 +296,8 @@ std::optional<std::string> try_read_text_file(const std::filesystem::path& path,
   const auto status = std::filesystem::status(path, ec);
   if (ec || !std::filesystem::exists(status)) return fail("no such file");
   if (std::filesystem::is_directory(status)) return fail("it is a directory");
+  // A FIFO, socket or device would block or never end: only regular files are input.
+  if (!std::filesystem::is_regular_file(status)) return fail("not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) return fail(std::strerror(errno));
   std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};

@@ -3,6 +3,8 @@
 
 #include <cstdio>
 #include <exception>
+#include <filesystem>
+#include <system_error>
 
 #include "common/input_error.h"
 #include "common/settings.h"
@@ -43,7 +45,7 @@ int main(int argc, char** argv) {
   render->add_option("--output", output.output, "Output EXR; PNG and JSON go beside it")
       ->required();
   render->add_option("--resolution", resolution, "WIDTHxHEIGHT, overrides the scene's");
-  render->add_option("--seed", request.seed, "Random seed");
+  render->add_option("--seed", request.seed, "Random seed")->check(CLI::NonNegativeNumber);
   render->add_option("--threads", request.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
   render->add_option("--set", set_values, "Algorithm setting key=value (repeatable)");
@@ -63,7 +65,8 @@ int main(int argc, char** argv) {
   reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
       ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
   reference->add_option("--resolution", reference_resolution, "WIDTHxHEIGHT");
-  reference->add_option("--seed", reference_request.seed, "Random seed");
+  reference->add_option("--seed", reference_request.seed, "Random seed")
+      ->check(CLI::NonNegativeNumber);
   reference->add_option("--threads", reference_request.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
   reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value");
@@ -110,7 +113,7 @@ int main(int argc, char** argv) {
   stress->add_option("--algorithm", stress_algorithm, "Only this algorithm");
   stress->add_option("--case", stress_options.cases, "Only this case (repeatable)");
   stress->add_option("--out", stress_out, "Output folder for stress.json (default out/stress)");
-  stress->add_option("--seed", stress_options.seed, "Random seed");
+  stress->add_option("--seed", stress_options.seed, "Random seed")->check(CLI::NonNegativeNumber);
   stress->add_flag("--mutate", stress_options.mutate,
                    "Run each case's deliberately broken input; exit 0 when every one fails");
 
@@ -171,6 +174,16 @@ int main(int argc, char** argv) {
   } catch (const InputError& e) {
     std::fprintf(stderr, "gibench: error: %s\n", e.what());
     return 2;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder named on the command line that cannot be created (a file in its place, a
+    // read-only parent) is bad input, reported with the path.
+    if (e.code() == std::errc::not_a_directory || e.code() == std::errc::file_exists ||
+        e.code() == std::errc::permission_denied || e.code() == std::errc::read_only_file_system) {
+      std::fprintf(stderr, "gibench: error: %s\n", e.what());
+      return 2;
+    }
+    std::fprintf(stderr, "gibench: run failed: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gibench: run failed: %s\n", e.what());
     return 1;

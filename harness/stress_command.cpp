@@ -48,6 +48,8 @@ json row_json(const StressRow& row) {
 }  // namespace
 
 int stress_command(const StressOptions& options) {
+  // Bad names are refused before anything is created or run.
+  check_stress_selection(options);
   prepare_output_folder(options.out);
   const auto start = std::chrono::steady_clock::now();
   const std::vector<StressRow> rows = run_stress_cases(options);

@@ -48,8 +48,13 @@ StressRow run_one(const StressCase& c, const StressContext& context, const std::
 
 }  // namespace
 
-std::vector<StressRow> run_stress_cases(const StressOptions& options) {
+void check_stress_selection(const StressOptions& options) {
   check_case_names(options.cases);
+  if (options.algorithm) find_algorithm(*options.algorithm);
+}
+
+std::vector<StressRow> run_stress_cases(const StressOptions& options) {
+  check_stress_selection(options);
   std::vector<std::string> algorithms;
   if (options.algorithm) {
     algorithms.push_back(find_algorithm(*options.algorithm).info().name);

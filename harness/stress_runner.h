@@ -26,6 +26,9 @@ struct StressRow {
   double seconds = 0.0;
 };
 
+// InputError when --algorithm or a --case names nothing.
+void check_stress_selection(const StressOptions& options);
+
 // Every selected case against every selected algorithm that can model it (and a
 // not_applicable row, naming the missing features, for those that cannot).
 std::vector<StressRow> run_stress_cases(const StressOptions& options);

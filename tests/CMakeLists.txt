@@ -39,3 +39,8 @@ gibench_add_test(test_radiosity test_radiosity.cpp)
 add_test(NAME stress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress_test.sh $<TARGET_FILE:gibench>
          ${CMAKE_CURRENT_SOURCE_DIR}/stress_expected.txt)
 set_tests_properties(stress PROPERTIES TIMEOUT 600)
+
+# Bad input for every command: exit 2, a message naming the input, nothing written.
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 300)
