@@ -19,6 +19,7 @@ add_library(gibench_common STATIC
   scene_loader.cpp
   settings.cpp
   sphere_geometry.cpp
+  torus_geometry.cpp
   statistics.cpp
   tile_renderer.cpp
 )

@@ -6,6 +6,7 @@
 #include "common/embree_device.h"
 #include "common/ray_spawn.h"
 #include "common/sphere_geometry.h"
+#include "common/torus_geometry.h"
 
 namespace gibench {
 
@@ -107,6 +108,8 @@ void SceneView::build_layer(Layer& layer, const std::vector<Shape>& shapes) {
     RTCGeometry geometry = nullptr;
     if (shape.kind == ShapeKind::Sphere) {
       geometry = create_sphere_geometry(device_->get(), &shape.sphere);
+    } else if (shape.kind == ShapeKind::Torus) {
+      geometry = create_torus_geometry(device_->get(), &shape.torus);
     } else {
       const TriangleMesh& mesh = shape.mesh;
       geometry = rtcNewGeometry(device_->get(), RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -248,6 +251,15 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
     ng_object = length > 0.0f ? offset / length : vec3(0.0f, 0.0f, 1.0f);
     p_object = shape->sphere.center + shape->sphere.radius * ng_object;
     error_object = sphere_point_error(p_object);
+  } else if (shape->kind == ShapeKind::Torus) {
+    // Rebuilt from the hit's torus angles, which Embree stores in (u, v): as accurate as
+    // float angles, independent of how far the ray travelled (torus_geometry.h).
+    p_object = torus_point(shape->torus, rayhit.hit.u, rayhit.hit.v);
+    ng_object = torus_normal(rayhit.hit.u, rayhit.hit.v);
+    // Like the sphere's re-projection, plus the cos/sin of the angles: γ7 |p|.
+    error_object = gamma_bound(7) * glm::abs(p_object) +
+                   gamma_bound(7) * vec3(glm::abs(shape->torus.center) + shape->torus.major_radius +
+                                         shape->torus.minor_radius);
   } else {
     const TriangleMesh& mesh = shape->mesh;
     const glm::uvec3 tri = mesh.triangles[rayhit.hit.primID];
@@ -291,7 +303,7 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
   hit.emitter = first_emitter < 0
                     ? -1
                     : first_emitter + static_cast<int32_t>(
-                                          shape->kind == ShapeKind::Sphere ? 0 : rayhit.hit.primID);
+                                          shape->kind == ShapeKind::Mesh ? rayhit.hit.primID : 0);
 }
 
 Ray SceneView::spawn_ray(const SurfaceHit& hit, const vec3& direction) const {

@@ -73,6 +73,12 @@ void add_shapes(ContentHasher& h, const std::vector<Shape>& shapes) {
       h.add(static_cast<double>(s.sphere.radius));
       continue;
     }
+    if (s.kind == ShapeKind::Torus) {
+      h.add(s.torus.center);
+      h.add(static_cast<double>(s.torus.major_radius));
+      h.add(static_cast<double>(s.torus.minor_radius));
+      continue;
+    }
     h.add(static_cast<uint64_t>(s.mesh.positions.size()));
     h.add_bytes(s.mesh.positions.data(), s.mesh.positions.size() * sizeof(vec3));
     h.add(static_cast<uint64_t>(s.mesh.normals.size()));

@@ -22,6 +22,8 @@ std::string_view feature_name(Feature f) {
       return "triangle_mesh";
     case Feature::AnalyticSphere:
       return "analytic_sphere";
+    case Feature::AnalyticTorus:
+      return "analytic_torus";
     case Feature::Instancing:
       return "instancing";
     case Feature::ShadingNormals:

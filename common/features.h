@@ -21,6 +21,7 @@ enum class Feature : uint32_t {
   BackgroundLight,  // a non-black constant background that illuminates the scene
   TriangleMesh,
   AnalyticSphere,
+  AnalyticTorus,
   Instancing,
   ShadingNormals,  // interpolated per-vertex normals
   // Light transport: a point or directional light together with a specular surface forms

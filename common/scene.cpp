@@ -31,6 +31,9 @@ FeatureSet required_features(const Scene& scene) {
       case ShapeKind::Sphere:
         features.add(Feature::AnalyticSphere);
         break;
+      case ShapeKind::Torus:
+        features.add(Feature::AnalyticTorus);
+        break;
     }
   };
 

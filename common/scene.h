@@ -44,13 +44,22 @@ struct Sphere {
   float radius = 1.0f;
 };
 
-enum class ShapeKind { Mesh, Sphere };
+// A ring torus about the y axis through `center` (common/torus_geometry.h):
+// (|p − c|² + R² − r²)² = 4R²((p − c)_x² + (p − c)_z²), 0 < r < R.
+struct Torus {
+  vec3 center{0.0f};
+  float major_radius = 1.0f;   // R: centre to the middle of the tube
+  float minor_radius = 0.25f;  // r: the tube's radius
+};
+
+enum class ShapeKind { Mesh, Sphere, Torus };
 
 struct Shape {
   ShapeKind kind = ShapeKind::Mesh;
   std::string json_path;  // where it came from, for messages ("shapes[3]")
   TriangleMesh mesh;      // kind == Mesh (quads are stored as two triangles)
   Sphere sphere;          // kind == Sphere
+  Torus torus;            // kind == Torus
   uint32_t material = 0;
   Color emission{0.0f};  // radiance leaving the surface; black for non-emitters
   // Front-only emitters radiate to the side the geometric normal faces (for spheres:

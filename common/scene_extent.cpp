@@ -25,6 +25,10 @@ Box shape_bounds(const Shape& shape) {
   if (shape.kind == ShapeKind::Sphere) {
     box.add(shape.sphere.center - vec3(shape.sphere.radius));
     box.add(shape.sphere.center + vec3(shape.sphere.radius));
+  } else if (shape.kind == ShapeKind::Torus) {
+    const float outer = shape.torus.major_radius + shape.torus.minor_radius;
+    box.add(shape.torus.center - vec3(outer));
+    box.add(shape.torus.center + vec3(outer));
   } else {
     for (const vec3& p : shape.mesh.positions) box.add(p);
   }

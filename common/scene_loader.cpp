@@ -29,11 +29,12 @@ constexpr double kMinUpSine = 1e-4;
 // Relative tolerance for "this linear map scales uniformly" (a sphere stays a sphere).
 constexpr double kConformalTolerance = 1e-5;
 
-enum class ShapeType { Mesh, Quad, Sphere, Instance };
+enum class ShapeType { Mesh, Quad, Sphere, Torus, Instance };
 const std::vector<std::pair<std::string, ShapeType>> kShapeTypes = {
     {"mesh", ShapeType::Mesh},
     {"quad", ShapeType::Quad},
     {"sphere", ShapeType::Sphere},
+    {"torus", ShapeType::Torus},
     {"instance", ShapeType::Instance}};
 
 const std::vector<std::pair<std::string, MaterialKind>> kMaterialTypes = {
@@ -258,6 +259,19 @@ class SceneReader {
         s.kind = ShapeKind::Sphere;
         s.sphere.center = o.get_vec3("center");
         s.sphere.radius = o.get_float("radius", Range::greater_than(0.0));
+        break;
+      case ShapeType::Torus:
+        // No light sampling exists for a torus: an emissive one would be an area light
+        // that only camera-side hits could find.
+        if (!is_black(s.emission))
+          o.fail(
+              "a torus cannot emit (emission must be black or absent): no algorithm can "
+              "sample it as a light");
+        s.kind = ShapeKind::Torus;
+        s.torus.center = o.get_vec3_or("center", vec3(0.0f));
+        s.torus.major_radius = o.get_float("major_radius", Range::greater_than(0.0));
+        s.torus.minor_radius =
+            o.get_float("minor_radius", Range::open(0.0, double(s.torus.major_radius)));
         break;
       case ShapeType::Quad: {
         s.kind = ShapeKind::Mesh;

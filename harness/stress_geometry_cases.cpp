@@ -9,6 +9,7 @@
 #include "common/input_error.h"
 #include "common/scene_loader.h"
 #include "common/statistics.h"
+#include "common/torus_geometry.h"
 #include "harness/stress_families.h"
 #include "harness/stress_measure.h"
 
@@ -249,6 +250,83 @@ StressOutcome run_coplanar_quads(const StressContext& context, const std::string
                                       scale_base_film(context, algorithm)));
 }
 
+// --- the analytic torus --------------------------------------------------------------------
+
+// Camera rays through scenes/stress/torus.json (the torus tilted by an instance) against the
+// same scene with the torus replaced by a 2048 × 512 tessellation, whose faces lie within
+// 6e-6 of the surface: from its camera 40 units away, from 1e4 units away (the same view),
+// and edge-on in the ring's plane, where every ray near the rim grazes the tube. A ray the
+// analytic torus hits and the mesh does not is a phantom hit (or a graze within the
+// tessellation's sagitta), the reverse a missed one; both hit → the distances agree within
+// the sagitta along the ray. The same for every algorithm: it runs once.
+StressOutcome run_analytic_torus(const StressContext& context, const std::string&) {
+  const Scene analytic = load_stress_scene(context, "torus.json");
+  Scene tessellated = analytic;
+  for (Prototype& prototype : tessellated.prototypes)
+    for (Shape& shape : prototype.shapes)
+      if (shape.kind == ShapeKind::Torus) {
+        // Mutation: a coarse 32 × 16 tessellation, whose flat facets miss and add hits.
+        const int rings = context.mutate ? 32 : 2048, sides = context.mutate ? 16 : 512;
+        shape.mesh = tessellate_torus(shape.torus, rings, sides);
+        shape.kind = ShapeKind::Mesh;
+      }
+  const SceneView exact(analytic), mesh(tessellated);
+  struct View {
+    std::string label;
+    CameraDesc camera;
+  };
+  std::vector<View> views;
+  CameraDesc near_camera = analytic.camera;
+  near_camera.width = near_camera.height = 256;
+  views.push_back({"40 units", near_camera});
+  CameraDesc far_camera = near_camera;
+  const vec3 target(0.0f, 1.25f, 0.0f);
+  far_camera.position = target + 250.0f * (near_camera.position - target);  // ~1e4 away
+  for (float* extent : {&far_camera.left, &far_camera.right, &far_camera.top, &far_camera.bottom})
+    *extent /= 250.0f;
+  views.push_back({"1e4 units", far_camera});
+  // The ring's plane contains the x axis (the instance rotates about x): look along x.
+  views.push_back({"edge-on", camera(vec3(-8.0f, 1.25f, 0.0f), vec3(1.0f, 0.0f, 0.0f),
+                                     vec3(0.0f, 1.0f, 0.0f), 0.2f, 256)});
+  uint64_t rays = 0, phantom = 0, missed = 0, distance = 0, torus_hits = 0;
+  for (const View& view : views) {
+    const Camera cam(view.camera);
+    for (int y = 0; y < view.camera.height; ++y)
+      for (int x = 0; x < view.camera.width; ++x) {
+        const Ray ray =
+            cam.generate_ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+        SurfaceHit a, m;
+        const bool hit_a = exact.intersect(ray, a), hit_m = mesh.intersect(ray, m);
+        ++rays;
+        // Only rays whose first hit is the torus (gold) in either scene are judged.
+        const bool torus_a = hit_a && a.material->name == "gold";
+        const bool torus_m = hit_m && m.material->name == "gold";
+        if (!torus_a && !torus_m) continue;
+        ++torus_hits;
+        if (torus_a && !torus_m) {
+          ++phantom;
+        } else if (!torus_a && torus_m) {
+          ++missed;
+        } else {
+          const double incidence =
+              std::max(std::fabs(double(glm::dot(a.geometric_normal, ray.direction))), 1e-3);
+          if (std::fabs(double(a.t) - double(m.t)) > 1.2e-5 / incidence + 4e-7 * double(a.t))
+            ++distance;
+        }
+      }
+  }
+  StressOutcome out;
+  out.figure_name = "fraction of torus rays that disagree with the tessellation";
+  out.figure = static_cast<double>(phantom + missed + distance) /
+               static_cast<double>(std::max<uint64_t>(torus_hits, 1));
+  out.threshold = "<= 1e-3";
+  out.status = out.figure <= 1e-3 ? StressStatus::Pass : StressStatus::Fail;
+  out.detail =
+      fmt::format("{} rays, {} on the torus: {} phantom, {} missed, {} at a different distance",
+                  rays, torus_hits, phantom, missed, distance);
+  return out;
+}
+
 // --- geometry beyond Embree 3's precision -------------------------------------------------
 
 StressOutcome run_far_away(const StressContext& context, const std::string&) {
@@ -332,6 +410,13 @@ void add_geometry_cases(std::vector<StressCase>& cases) {
                    coplanar_scene,
                    {},
                    run_coplanar_quads});
+  cases.push_back({"analytic-torus",
+                   "geometry",
+                   "analytic torus (quartic roots): camera rays from 40 and 1e4 units and "
+                   "edge-on agree with a 2048x512 tessellation (<= 0.1% disagree)",
+                   nullptr,
+                   {},
+                   run_analytic_torus});
   cases.push_back({"far-away-1e11",
                    "loader",
                    "geometry 1e11 from the origin is refused with a message naming the shape and "

@@ -34,6 +34,7 @@ gibench_add_test(test_photon test_photon.cpp)
 gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
+gibench_add_test(test_torus test_torus.cpp)
 
 # gibench stress (docs/stress.md): every case against every algorithm, and every mutation.
 add_test(NAME stress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress_test.sh $<TARGET_FILE:gibench>

@@ -38,7 +38,7 @@ for r in sorted(want_missed - missed): bad.append(f"listed as missed but caught 
 if run_rc != (1 if failed else 0): bad.append(f"stress exit code {run_rc}, failures {len(failed)}")
 if mutate_rc != (1 if missed else 0): bad.append(f"stress --mutate exit code {mutate_rc}, missed {len(missed)}")
 cases = {r["case"] for r in run["cases"]}
-if len(cases) < 16: bad.append(f"only {len(cases)} cases ran")
+if len(cases) < 17: bad.append(f"only {len(cases)} cases ran")
 for b in bad: print("FAIL:", b)
 print(f"stress: {len(run['cases'])} rows, {len(failed)} expected failures, {len(missed)} known missed mutations, "
       f"{run['total_seconds']:.1f} s + {mutate['total_seconds']:.1f} s")

@@ -26,7 +26,7 @@ AlgorithmInfo PathTracer::info() {
   info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
                     Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
                     Feature::BackgroundLight, Feature::TriangleMesh,   Feature::AnalyticSphere,
-                    Feature::Instancing,      Feature::ShadingNormals};
+                    Feature::AnalyticTorus,   Feature::Instancing,     Feature::ShadingNormals};
   info.settings = {
       SettingSpec::integer("max_bounces", 64, -1, 1000000,
                            "scattering events per path; -1 = unlimited; 0 = emitters only, "

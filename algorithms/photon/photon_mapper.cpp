@@ -27,11 +27,10 @@ AlgorithmInfo PhotonMapper::info() {
   info.description =
       "Classic two-pass photon mapping (Jensen): global and caustic maps, direct light by "
       "next-event estimation, final gathering; biased (density estimation).";
-  info.supported = {
-      Feature::DiffuseMaterial, Feature::MirrorMaterial,    Feature::DielectricMaterial,
-      Feature::AreaLight,       Feature::PointLight,        Feature::DirectionalLight,
-      Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
-      Feature::ShadingNormals,  Feature::DeltaLightCaustics};
+  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
+                    Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
+                    Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,
+                    Feature::Instancing,      Feature::ShadingNormals, Feature::DeltaLightCaustics};
   info.settings = {
       SettingSpec::integer("global_photons", 200000, 1, 1000000000000,
                            "photons emitted for the global map (stored at every diffuse hit)"),

@@ -19,11 +19,10 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
   info.description =
       "Stochastic progressive photon mapping (Hachisuka & Jensen 2009): per-pixel shrinking "
       "radii; consistent, the reference for caustics from point lights.";
-  info.supported = {
-      Feature::DiffuseMaterial, Feature::MirrorMaterial,    Feature::DielectricMaterial,
-      Feature::AreaLight,       Feature::PointLight,        Feature::DirectionalLight,
-      Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
-      Feature::ShadingNormals,  Feature::DeltaLightCaustics};
+  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
+                    Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
+                    Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,
+                    Feature::Instancing,      Feature::ShadingNormals, Feature::DeltaLightCaustics};
   info.settings = {
       SettingSpec::integer("photons_per_pass", 100000, 1, 1000000000000,
                            "photons emitted per pass"),

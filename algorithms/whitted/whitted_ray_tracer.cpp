@@ -20,10 +20,12 @@ AlgorithmInfo WhittedRayTracer::info() {
       "Whitted-style ray tracing: mirror and glass branches traced with exact Fresnel, direct "
       "light by shadow rays, area lights integrated over grid/random/stratified points; no "
       "indirect diffuse light or caustics (biased).";
-  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
-                    Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
-                    Feature::BackgroundLight, Feature::TriangleMesh,   Feature::AnalyticSphere,
-                    Feature::Instancing,      Feature::ShadingNormals, Feature::DeltaLightCaustics};
+  info.supported = {
+      Feature::DiffuseMaterial,   Feature::MirrorMaterial, Feature::DielectricMaterial,
+      Feature::AreaLight,         Feature::PointLight,     Feature::DirectionalLight,
+      Feature::BackgroundLight,   Feature::TriangleMesh,   Feature::AnalyticSphere,
+      Feature::AnalyticTorus,     Feature::Instancing,     Feature::ShadingNormals,
+      Feature::DeltaLightCaustics};
   info.settings = {
       SettingSpec::integer("max_depth", 16, 0, 1000000,
                            "most specular bounces (reflections and refractions) along a branch "
