@@ -82,8 +82,9 @@ StressOutcome run_thin_shell(const StressContext& context, const std::string& al
 
 // A 1e6-wide diffuse plane (ρ = 0.5) under a directional light straight down with E = 2π:
 // L = ρ/π · E · cos θ = 1 at every point (TESTING.md's point-light formula with the light at
-// infinity). The camera is 1 above it, looking 0.2 rad below the horizon, so rows of pixels
-// meet the plane at ever more grazing angles up to the horizon, 5e5 away.
+// infinity). The camera is 1 above it, looking 0.29° below the horizon with a field of view
+// of 1.15°, so most rows of pixels meet the plane at under 1°, from 60 units away out to the
+// horizon row, 5e5 away.
 Scene grazing_scene(const StressContext&) {
   Scene scene;
   Material white;
@@ -97,7 +98,7 @@ Scene grazing_scene(const StressContext&) {
   light.irradiance = Color(2.0f * kPi);
   scene.directional_lights.push_back(light);
   scene.camera =
-      camera(vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, -0.2f, 1.0f), vec3(0.0f, 1.0f, 0.0f), 0.3f, 32);
+      camera(vec3(0.0f, 1.0f, 0.0f), vec3(0.0f, -0.005f, 1.0f), vec3(0.0f, 1.0f, 0.0f), 0.01f, 32);
   scene.metadata.name = "stress-grazing-plane";
   return scene;
 }
