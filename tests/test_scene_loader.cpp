@@ -378,7 +378,7 @@ TEST(SceneKeys, WrongTypes) {
       {"/shapes", "{}", "shapes", "expected an array, got an object"},
       {"/shapes/0", "[]", "shapes[0]", "expected an object, got an empty array"},
       {"/shapes/0/type", "3", "shapes[0].type",
-       "expected one of 'mesh', 'quad', 'sphere', 'instance', got 3"},
+       "expected one of 'mesh', 'quad', 'sphere', 'torus', 'instance', got 3"},
       {"/shapes/0/type", R"("sphre")", "shapes[0].type", "did you mean 'sphere'"},
       {"/shapes/0/two_sided_emission", "1", "shapes[0].two_sided_emission",
        "expected true or false, got 1"},
