@@ -68,10 +68,17 @@ void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint
   totals_ = {};
 
   // Each emitted photon is stored at least once in a closed scene: refuse up front what
-  // cannot fit (photon_memory.h).
-  check_photon_memory(static_cast<uint64_t>(settings.integer("global_photons")) +
-                          static_cast<uint64_t>(settings.integer("caustic_photons")),
-                      "photon: global_photons + caustic_photons");
+  // cannot fit (photon_memory.h). Caustic photons are stored only where a specular surface
+  // exists to make L S+ D paths; without one they cost nothing.
+  const FeatureSet features = required_features(view.scene());
+  const bool has_specular =
+      features.has(Feature::MirrorMaterial) || features.has(Feature::DielectricMaterial);
+  const uint64_t global_count = static_cast<uint64_t>(settings.integer("global_photons"));
+  const uint64_t caustic_count =
+      has_specular ? static_cast<uint64_t>(settings.integer("caustic_photons")) : 0;
+  check_photon_memory(global_count + caustic_count, has_specular
+                                                        ? "photon: global_photons + caustic_photons"
+                                                        : "photon: global_photons");
   auto start = std::chrono::steady_clock::now();
   const PhotonSource global_source(view, static_cast<uint64_t>(settings.integer("global_photons")));
   const PhotonSource caustic_source(view,

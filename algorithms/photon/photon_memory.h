@@ -3,10 +3,11 @@
 // memory available, not a process killed by the OS part-way through tracing.
 //
 // Bytes per stored photon at the peak of building a map: the per-chunk vectors while
-// tracing (up to 2 × 32 B with vector growth) are joined into one array (32 B), which the
-// kd-tree sorts into a copy (32 B) beside its index (8 B per photon plus ~3 B of nodes at
-// 16 photons per leaf). kPhotonPeakBytes = 2·32 + 32 + 8 + 3, rounded up, is an upper bound
-// on what a photon costs at any moment.
+// tracing (up to 2 × 32 B with vector growth) are joined into one array (32 B): 96 B; then
+// the kd-tree sorts it into a copy (32 B) beside its index (8 B per photon plus ~3 B of
+// nodes at 16 photons per leaf): 75 B. kPhotonPeakBytes = 96 + 8 + 3, rounded up to 112,
+// bounds what a photon costs at any moment (the global map, 43 B a photon, is kept while the
+// caustic map is traced, which the sum over both maps covers).
 #pragma once
 
 #include <cstdint>
