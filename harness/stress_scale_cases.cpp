@@ -73,11 +73,13 @@ StressOutcome run_translation(const StressContext& context, const std::string& a
   double worst = 1.0;
   std::string worst_label = "none";
   nlohmann::json parts = nlohmann::json::array();
-  // Along a diagonal, so every coordinate is 1e6 away; 1e6 + any multiple of 1/16 in the
-  // scene's range is exact in float, so the translated scene is the same scene.
-  parts.push_back(compare_variant(context, algorithm,
-                                  variant_of(base, 1.0, dvec3(1e6), context.mutate), "+1e6", worst,
-                                  worst_label));
+  // Along a diagonal, so every coordinate is that far away; d + any multiple of 1/16 in the
+  // scene's range is exact in float for d ≤ 1e6 (spacing 1/16 there), so the translated
+  // scene is the same scene. 1e4 and 1e5 show where the image starts to change.
+  for (const double d : {1e4, 1e5, 1e6})
+    parts.push_back(compare_variant(context, algorithm,
+                                    variant_of(base, 1.0, dvec3(d), context.mutate),
+                                    fmt::format("+{:g}", d), worst, worst_label));
   return z_outcome(worst, worst_label, std::move(parts));
 }
 
@@ -124,7 +126,8 @@ void add_scale_cases(std::vector<StressCase>& cases) {
                    run_scale_sweep});
   cases.push_back({"translate-1e6",
                    "scale",
-                   "scene and camera translated by (1e6, 1e6, 1e6): image matches (Z-test)",
+                   "scene and camera translated by 1e4, 1e5 and 1e6 on every axis: image matches "
+                   "(Z-test)",
                    base_scene,
                    {},
                    run_translation});
