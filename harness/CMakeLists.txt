@@ -21,6 +21,13 @@ add_library(gibench_harness STATIC
   gate_consistency.cpp
   gate_convergence.cpp
   gate_baseline_comparison.cpp
+  stress_command.cpp
+  stress_geometry_cases.cpp
+  stress_measure.cpp
+  stress_registry.cpp
+  stress_runner.cpp
+  stress_scale_cases.cpp
+  stress_transport_cases.cpp
 )
 target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common gibench_reports
                       PRIVATE gibench_warnings)

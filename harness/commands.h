@@ -11,6 +11,7 @@
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 #include "harness/slurm_command.h"
+#include "harness/stress_runner.h"
 
 namespace gibench {
 
@@ -53,5 +54,8 @@ int scenes_command(const std::filesystem::path& folder, bool as_json);
 // `gibench check`: the statistical gates of a check suite (docs/check.md). Exit code 1 when
 // a gate fails (with --update-baselines: when the baselines were not written).
 int check_command(const std::filesystem::path& suite_file, const CheckOptions& options);
+// `gibench stress`: the stress cases (docs/stress.md). Exit code 1 when any case fails (with
+// --mutate: when any broken input passes).
+int stress_command(const StressOptions& options);
 
 }  // namespace gibench

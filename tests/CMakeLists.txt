@@ -62,3 +62,14 @@ target_compile_definitions(test_check PRIVATE
 add_test(NAME check_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_cli PROPERTIES TIMEOUT 300)
+gibench_add_test(test_torus test_torus.cpp)
+
+# gibench stress (docs/stress.md): every case against every algorithm, and every mutation.
+add_test(NAME stress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress_test.sh $<TARGET_FILE:gibench>
+         ${CMAKE_CURRENT_SOURCE_DIR}/stress_expected.txt)
+set_tests_properties(stress PROPERTIES TIMEOUT 600)
+
+# Bad input for every command: exit 2, a message naming the input, nothing written.
+add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 300)

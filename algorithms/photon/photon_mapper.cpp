@@ -3,6 +3,7 @@
 #include <chrono>
 #include <mutex>
 
+#include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/bsdf.h"
 #include "common/tile_renderer.h"
@@ -26,15 +27,14 @@ AlgorithmInfo PhotonMapper::info() {
   info.description =
       "Classic two-pass photon mapping (Jensen): global and caustic maps, direct light by "
       "next-event estimation, final gathering; biased (density estimation).";
-  info.supported = {
-      Feature::DiffuseMaterial, Feature::MirrorMaterial,    Feature::DielectricMaterial,
-      Feature::AreaLight,       Feature::PointLight,        Feature::DirectionalLight,
-      Feature::TriangleMesh,    Feature::AnalyticSphere,    Feature::Instancing,
-      Feature::ShadingNormals,  Feature::DeltaLightCaustics};
+  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
+                    Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
+                    Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,
+                    Feature::Instancing,      Feature::ShadingNormals, Feature::DeltaLightCaustics};
   info.settings = {
-      SettingSpec::integer("global_photons", 200000, 1, 100000000,
+      SettingSpec::integer("global_photons", 200000, 1, 1000000000000,
                            "photons emitted for the global map (stored at every diffuse hit)"),
-      SettingSpec::integer("caustic_photons", 200000, 1, 100000000,
+      SettingSpec::integer("caustic_photons", 200000, 1, 1000000000000,
                            "photons emitted for the caustic map (light -> specular+ -> diffuse)"),
       SettingSpec::integer("k", 50, 1, 10000, "photons per radiance estimate (k nearest)"),
       SettingSpec::real("max_radius", 0.05, 1e-6, 1.0,
@@ -67,6 +67,18 @@ void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint
   passes_done_ = 0;
   totals_ = {};
 
+  // Each emitted photon is stored at least once in a closed scene: refuse up front what
+  // cannot fit (photon_memory.h). Caustic photons are stored only where a specular surface
+  // exists to make L S+ D paths; without one they cost nothing.
+  const FeatureSet features = required_features(view.scene());
+  const bool has_specular =
+      features.has(Feature::MirrorMaterial) || features.has(Feature::DielectricMaterial);
+  const uint64_t global_count = static_cast<uint64_t>(settings.integer("global_photons"));
+  const uint64_t caustic_count =
+      has_specular ? static_cast<uint64_t>(settings.integer("caustic_photons")) : 0;
+  check_photon_memory(global_count + caustic_count, has_specular
+                                                        ? "photon: global_photons + caustic_photons"
+                                                        : "photon: global_photons");
   auto start = std::chrono::steady_clock::now();
   const PhotonSource global_source(view, static_cast<uint64_t>(settings.integer("global_photons")));
   const PhotonSource caustic_source(view,
