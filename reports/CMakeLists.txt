@@ -26,6 +26,7 @@ add_library(gibench_reports STATIC
   html_escape.cpp
   report_data.cpp
   report_html.cpp
+  report_robustness.cpp
   report_tables.cpp
   report_writer.cpp
   ${report_assets_header}

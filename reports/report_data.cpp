@@ -154,6 +154,31 @@ std::vector<const ReportCell*> ReportData::scene_cells(size_t scene) const {
   return out;
 }
 
+namespace {
+
+// `gibench stress` results (docs/stress.md), checked for what the robustness section reads.
+json load_stress_results(const fs::path& file) {
+  if (!fs::exists(file)) return nullptr;
+  const json root = load_json_file(file);
+  const JsonValue root_value(root, file.string());
+  JsonObject top = root_value.as_object();
+  if (top.get_string("schema") != "gibench-stress/1")
+    top.required("schema").fail("is not gibench-stress/1 (a `gibench stress` stress.json)");
+  top.required("summary", "an object").as_object();
+  for (const JsonValue& entry : top.required("cases", "an array").as_array()) {
+    JsonObject c = entry.as_object();
+    c.get_string("case");
+    const std::string status = c.get_string("status");
+    if (status != "pass" && status != "fail" && status != "known_limit" &&
+        status != "not_applicable")
+      c.required("status").fail("is '" + status +
+                                "' (expected pass, fail, known_limit or not_applicable)");
+  }
+  return root;
+}
+
+}  // namespace
+
 ReportData load_report_data(const fs::path& folder) {
   if (!fs::is_directory(folder))
     throw InputError(folder.string(), "",
@@ -261,6 +286,7 @@ ReportData load_report_data(const fs::path& folder) {
     }
     data.scenes.push_back(std::move(scene));
   }
+  data.stress = load_stress_results(folder / "stress.json");
   return data;
 }
 

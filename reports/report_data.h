@@ -80,6 +80,9 @@ struct ReportData {
   std::vector<uint64_t> seeds;
   std::vector<ReportScene> scenes;
   std::vector<ReportCell> cells;
+  // DIR/stress.json when `gibench stress --out DIR` wrote one there (docs/stress.md): the
+  // report's robustness section. Null when absent.
+  nlohmann::json stress;
 
   // The cells of one scene, variant and budget (all seeds), in seed order.
   std::vector<const ReportCell*> group(size_t scene, const std::string& variant,
@@ -90,6 +93,7 @@ struct ReportData {
 // Reads DIR/results.json and the reference provenance its cells name. InputError for a
 // missing folder or file, malformed JSON (line:column) or content that does not match
 // docs/results-schema.md (JSON path). A missing reference is not an error: the report says so.
+// DIR/stress.json, when present, is read as strictly (schema gibench-stress/1).
 ReportData load_report_data(const std::filesystem::path& folder);
 
 }  // namespace gibench

@@ -8,6 +8,7 @@
 #include "reports/convergence.h"
 #include "reports/html_escape.h"
 #include "reports/report_assets.h"
+#include "reports/report_robustness.h"
 #include "reports/report_tables.h"
 
 namespace gibench {
@@ -193,6 +194,7 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
   for (size_t s = 0; s < data.scenes.size(); ++s)
     out += " · <a href=\"#scene-" + std::to_string(s) + "\">" +
            escape_html(data.scenes[s].display_name) + "</a>";
+  if (!data.stress.is_null()) out += " · <a href=\"#robustness\">Robustness</a>";
   out +=
       " · <a href=\"#machine\">Machine</a> · <a href=\"#configuration\">Configuration</a>"
       "</nav><p class=\"keys\">Viewer keys: 1–9 choose the image (1 = reference), "
@@ -200,6 +202,7 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
       "image is shown beside its relMSE map.</p></header>";
   out += "<section id=\"summary\"><h2>Summary</h2>" + summary_tables(data) + "</section>";
   for (size_t s = 0; s < data.scenes.size(); ++s) out += scene_section(data, s, page["scenes"][s]);
+  out += robustness_section(data);
   out += "<section id=\"machine\"><h2>Machine and code version</h2>" + machine_table(data) +
          "</section>";
   out += "<section id=\"configuration\"><h2>Matrix configuration</h2><pre>" +

@@ -74,6 +74,28 @@ const json& ranking_of(const ReportScene& scene, const ReportBudget& budget) {
   return it != by_budget.end() && it->is_array() ? *it : empty;
 }
 
+// An equal-time ranking compares render times; when its cells ran on different CPU models
+// (a distributed run, docs/distributed.md) the times are not comparable, and the table says
+// so with the models (derived.equal_time_machines, written by the matrix runner).
+std::string mixed_cpu_warning(const ReportScene& scene, const ReportBudget& budget) {
+  if (!scene.derived.contains("equal_time_machines")) return "";
+  const json& machines = scene.derived["equal_time_machines"];
+  if (!machines.is_object() || !machines.contains(budget.label)) return "";
+  const json& entry = machines[budget.label];
+  if (!entry.is_object() || !entry.value("mixed_cpus", false)) return "";
+  std::string models;
+  if (entry.contains("cpus") && entry["cpus"].is_array())
+    for (const json& cpu : entry["cpus"])
+      if (cpu.is_string()) {
+        if (!models.empty()) models.append("; ");
+        models.append(cpu.get<std::string>());
+      }
+  return "<tr class=\"warning\"><td colspan=\"3\">Not comparable: these cells ran on "
+         "different CPU models (" +
+         escape_html(models) +
+         "); pin the scene to one node type (gibench slurm --constraint)</td></tr>";
+}
+
 }  // namespace
 
 std::string format_number(double value) {
@@ -112,6 +134,7 @@ std::string ranking_tables(const ReportData& data, size_t scene_index) {
              header_row({"rank", "variant", "mean relMSE"});
       const json& ranking = ranking_of(scene, budget);
       if (ranking.empty()) out += "<tr><td colspan=\"3\">no ok cells</td></tr>";
+      if (equal_time) out += mixed_cpu_warning(scene, budget);
       size_t rank = 0;
       for (const json& entry : ranking) {
         ++rank;

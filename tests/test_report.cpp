@@ -16,6 +16,7 @@
 #include "reports/half_float.h"
 #include "reports/html_escape.h"
 #include "reports/report_html.h"
+#include "reports/report_robustness.h"
 #include "reports/report_tables.h"
 #include "reports/report_writer.h"
 
@@ -415,6 +416,66 @@ TEST_F(ReportFolderTest, ReportOfATinyMatrixLinksExistingFiles) {
     EXPECT_NE(html.find("noise floor"), std::string::npos);
     EXPECT_EQ(html.find("http://"), std::string::npos);
     EXPECT_EQ(html.find("https://"), std::string::npos);
+  }
+}
+
+// An equal-time ranking whose cells ran on different CPU models says that its times are not
+// comparable, naming the models; one from a single model does not.
+TEST(ReportTables, EqualTimeRankingFlagsMixedCpuModels) {
+  ReportData data;
+  data.budgets = {{"1s", true, {{"seconds", 1}}}, {"4spp", false, {{"samples", 4}}}};
+  data.variants = {"a"};
+  ReportScene scene;
+  scene.derived = {
+      {"equal_time", {{"1s", {{{"label", "a"}, {"mean_rel_mse", 0.1}}}}}},
+      {"equal_samples", {{"4spp", {{{"label", "a"}, {"mean_rel_mse", 0.1}}}}}},
+      {"equal_time_machines",
+       {{"1s", {{"cpus", {"Xeon <A>", "EPYC B"}}, {"mixed_cpus", true}, {"mixed_hosts", true}}}}}};
+  data.scenes.push_back(scene);
+  const std::string mixed = ranking_tables(data, 0);
+  EXPECT_EQ(count_of(mixed, "Not comparable"), 1u);  // the time budget only
+  EXPECT_NE(mixed.find("Xeon &lt;A&gt;; EPYC B"), std::string::npos);
+  data.scenes[0].derived["equal_time_machines"]["1s"]["mixed_cpus"] = false;
+  EXPECT_EQ(ranking_tables(data, 0).find("Not comparable"), std::string::npos);
+}
+
+// A stress.json in the matrix folder becomes the robustness section, escaped; a malformed
+// one is an InputError naming its JSON path; without one there is no section.
+TEST_F(ReportFolderTest, StressResultsBecomeTheRobustnessSection) {
+  write_results(minimal_results().dump());
+  const fs::path folder = root_ / "out";
+  EXPECT_TRUE(load_report_data(folder).stress.is_null());
+  EXPECT_EQ(robustness_section(load_report_data(folder)), "");
+  const json stress = {
+      {"schema", "gibench-stress/1"},
+      {"summary", {{"pass", 1}, {"fail", 1}, {"known_limit", 0}, {"not_applicable", 0}}},
+      {"cases",
+       {{{"case", "scale-sweep"},
+         {"algorithm", "path"},
+         {"status", "pass"},
+         {"figure_name", "lowest pass fraction"},
+         {"figure", 1.0},
+         {"threshold", ">= 0.9975"}},
+        {{"case", kInjection},
+         {"algorithm", "sppm"},
+         {"status", "fail"},
+         {"figure_name", "mean radiance"},
+         {"figure", 59.6},
+         {"detail", "leak"}}}}};
+  std::ofstream(folder / "stress.json") << stress.dump();
+  const std::string section = robustness_section(load_report_data(folder));
+  EXPECT_NE(section.find("scale-sweep"), std::string::npos);
+  EXPECT_NE(section.find("mean radiance: 59.6"), std::string::npos);
+  EXPECT_EQ(section.find(kInjection), std::string::npos);
+  EXPECT_NE(section.find("&lt;script&gt;"), std::string::npos);
+  json broken = stress;
+  broken["cases"][1]["status"] = "passed";
+  std::ofstream(folder / "stress.json") << broken.dump();
+  try {
+    load_report_data(folder);
+    ADD_FAILURE() << "a bad status was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("cases[1].status"), std::string::npos) << e.what();
   }
 }
 
