@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <fstream>
-#include <regex>
 
 #include "common/input_error.h"
 #include "harness/matrix_runner.h"
@@ -404,12 +403,16 @@ TEST_F(ReportFolderTest, ReportOfATinyMatrixLinksExistingFiles) {
     std::ifstream in(file);
     const std::string html((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     EXPECT_EQ(result.bytes, html.size());
-    const std::regex exr_link("\"(exr)\":\"([^\"]+)\"");
+    // Every "exr":"<href>" in the page data (a plain scan: <regex> trips GCC 12's
+    // -Wmaybe-uninitialized in the sanitizer build).
+    const std::string key = "\"exr\":\"";
     size_t links = 0;
-    for (auto it = std::sregex_iterator(html.begin(), html.end(), exr_link);
-         it != std::sregex_iterator(); ++it) {
+    for (size_t at = html.find(key); at != std::string::npos; at = html.find(key, at + 1)) {
+      const size_t begin = at + key.size(), end = html.find('"', begin);
+      ASSERT_NE(end, std::string::npos);
+      const std::string href = html.substr(begin, end - begin);
       ++links;
-      EXPECT_TRUE(fs::exists(file.parent_path() / (*it)[2].str())) << (*it)[2].str();
+      EXPECT_TRUE(fs::exists(file.parent_path() / href)) << href;
     }
     EXPECT_EQ(links, 5u);
     EXPECT_NE(html.find("Reference provenance"), std::string::npos);
