@@ -12,24 +12,8 @@ source_dir=$(cd "$2" && pwd)
 artefacts=$3
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
-run() {
-  "$gibench" "$@" >"$work/stdout" 2>"$work/stderr"
-  status=$?
-}
-stderr_has() { grep -qF -- "$1" "$work/stderr"; }
+# shellcheck source=cli_checks.sh
+source "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 contains() { grep -qF -- "$2" <<<"$1"; }  # contains TEXT NEEDLE
 lacks() { ! grep -qF -- "$2" <<<"$1"; }
 

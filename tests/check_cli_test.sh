@@ -8,25 +8,8 @@ gibench=$1
 source_dir=$(cd "$2" && pwd)
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-passed=0
-failed=0
-
-check() {  # check NAME CONDITION...
-  local name=$1
-  shift
-  if "$@"; then
-    passed=$((passed + 1))
-  else
-    failed=$((failed + 1))
-    echo "FAIL: $name"
-  fi
-}
-run() {
-  "$gibench" "$@" >"$work/stdout" 2>"$work/stderr"
-  status=$?
-}
-stderr_has() { grep -qF -- "$1" "$work/stderr"; }
-stdout_has() { grep -qF -- "$1" "$work/stdout"; }
+# shellcheck source=cli_checks.sh
+source "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 
 store=(--store "$work/store")
 suite=$work/suite.json
