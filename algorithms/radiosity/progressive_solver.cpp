@@ -69,18 +69,25 @@ void ProgressiveSolver::shoot(uint64_t steps) {
     const Element& from = hierarchy_.patch(shooter);
     const uint64_t shot = shots_;
     // Every ray has its own random stream (shot, ray), so the row estimate does not depend
-    // on how TBB splits the rays over threads.
-    tbb::parallel_for(tbb::blocked_range<uint64_t>(0, options_.rays_per_shot, 256),
-                      [&](const tbb::blocked_range<uint64_t>& r) {
-                        FlushDenormalsGuard guard;
-                        for (uint64_t ray = r.begin(); ray != r.end(); ++ray) {
-                          Sampler sampler(options_.seed, shot, ray, kShootingStream);
-                          const vec2 a = sampler.next_2d(), b = sampler.next_2d();
-                          ray_targets_[ray] = shoot_hemisphere_ray(view_, hierarchy_, locator_,
-                                                                   from, vec4(a, b), counters_)
-                                                  .patch;
-                        }
-                      });
+    // on how TBB splits the rays over threads. Each chunk counts its rays in counters of
+    // its own and adds them once: one shared atomic incremented per ray by every thread
+    // bounced its cache line between the cores and held two threads to 1.5× one.
+    tbb::parallel_for(
+        tbb::blocked_range<uint64_t>(0, options_.rays_per_shot, 256),
+        [&](const tbb::blocked_range<uint64_t>& r) {
+          FlushDenormalsGuard guard;
+          FormFactorCounters chunk;
+          for (uint64_t ray = r.begin(); ray != r.end(); ++ray) {
+            Sampler sampler(options_.seed, shot, ray, kShootingStream);
+            const vec2 a = sampler.next_2d(), b = sampler.next_2d();
+            ray_targets_[ray] =
+                shoot_hemisphere_ray(view_, hierarchy_, locator_, from, vec4(a, b), chunk).patch;
+          }
+          counters_.rays.fetch_add(chunk.rays.load(std::memory_order_relaxed),
+                                   std::memory_order_relaxed);
+          counters_.unlocated_hits.fetch_add(chunk.unlocated_hits.load(std::memory_order_relaxed),
+                                             std::memory_order_relaxed);
+        });
     // Each ray carries 1/N of the shooter's power: ΔB_j += ρ_j ΔB_i (A_i / A_j) / N per hit,
     // the hit-count estimate of F_ij A_i / A_j = F_ji (Cohen et al. 1988, eq. 5).
     const float per_ray =
