@@ -179,6 +179,45 @@ TEST(Instances, RaysMoveToObjectSpaceShadingInWorld) {
   EXPECT_NEAR(glm::dot(hit.geometric_normal, expected), 1.0f, 1e-4f);
 }
 
+// SurfaceHit::primitive counts every top-level shape's primitives in order (a triangle and
+// a quad's two triangles each one, a sphere one), then each instance's prototype shapes:
+// radiosity maps hits to its patches by it.
+TEST(Instances, HitsNameTheirPrimitiveInCanonicalOrder) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(make_triangle(vec3(-30, -1, 0), vec3(-28, -1, 0), vec3(-29, 1, 0), 0));
+  scene.shapes.push_back(
+      make_quad(vec3(-26, -1, 0), vec3(-24, -1, 0), vec3(-24, 1, 0), vec3(-26, 1, 0), 0));
+  scene.shapes.push_back(make_sphere(vec3(30.0f, 0.0f, 0.0f), 1.0f, 0));
+  Prototype prototype;
+  prototype.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
+  prototype.shapes.push_back(
+      make_quad(vec3(-1, -1, 0), vec3(1, -1, 0), vec3(1, 1, 0), vec3(-1, 1, 0), 0));
+  scene.prototypes.push_back(prototype);
+  for (float x : {10.0f, -10.0f}) {
+    Instance instance;
+    instance.object_to_world =
+        glm::translate(mat4(1.0f), vec3(x, 0.0f, 0.0f)) * glm::scale(mat4(1.0f), vec3(2.0f));
+    scene.instances.push_back(instance);
+  }
+  const SceneView view(scene);
+  const auto primitive_at = [&](float x, float y) {
+    SurfaceHit hit;
+    EXPECT_TRUE(view.intersect(make_ray(vec3(x, y, -10.0f), vec3(0, 0, 1)), hit)) << x;
+    return hit.primitive;
+  };
+  EXPECT_EQ(primitive_at(-29.0f, 0.0f), 0u);  // the triangle
+  const uint32_t top_quad = primitive_at(-25.0f, 0.2f);
+  EXPECT_TRUE(top_quad == 1u || top_quad == 2u) << top_quad;
+  EXPECT_EQ(primitive_at(30.0f, 0.0f), 3u);  // the top-level sphere
+  EXPECT_EQ(primitive_at(10.0f, 0.0f), 4u);  // instance 0's sphere
+  // A quad corner outside the radius-2 sphere.
+  const uint32_t first_quad = primitive_at(11.9f, 1.9f);
+  EXPECT_TRUE(first_quad == 5u || first_quad == 6u) << first_quad;
+  EXPECT_EQ(primitive_at(-10.0f, 0.0f), 7u);  // instance 1's sphere
+  const uint32_t second_quad = primitive_at(-8.1f, -1.9f);
+  EXPECT_TRUE(second_quad == 8u || second_quad == 9u) << second_quad;
+}
+
 TEST(RaySpawn, OffsetLeavesTheSurfaceAtEveryScale) {
   for (float scale : {1e-4f, 1e-2f, 1.0f, 1e2f, 1e4f, 1e6f}) {
     Scene scene = empty_scene();

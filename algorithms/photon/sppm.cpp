@@ -73,7 +73,8 @@ namespace {
 // so an image stays bit-identical for any number of threads.
 constexpr size_t kMapChunks = 4;
 
-std::vector<std::unique_ptr<PhotonMap>> build_chunked_maps(const std::vector<Photon>& photons) {
+// Takes the photons by value so that the pass's traced copy is freed once the maps hold them.
+std::vector<std::unique_ptr<PhotonMap>> build_chunked_maps(std::vector<Photon> photons) {
   std::vector<std::unique_ptr<PhotonMap>> maps(kMapChunks);
   tbb::parallel_for(size_t{0}, kMapChunks, [&](size_t c) {
     const size_t begin = photons.size() * c / kMapChunks;
@@ -123,7 +124,8 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   photon_rays_ += traced.rays;
   photons_emitted_ += traced.emitted;
   photons_stored_ += traced.photons.size();
-  const std::vector<std::unique_ptr<PhotonMap>> maps = build_chunked_maps(traced.photons);
+  const std::vector<std::unique_ptr<PhotonMap>> maps =
+      build_chunked_maps(std::move(traced.photons));
   size_t map_bytes = 0;
   for (const auto& map : maps) map_bytes += map->bytes();
   peak_map_bytes_ = std::max(peak_map_bytes_, map_bytes);
