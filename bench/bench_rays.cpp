@@ -8,6 +8,9 @@
 //   DiffuseBounceRays bare Embree queries for the cosine-distributed bounce rays of
 //                     five-bounce diffuse paths
 //   ShadowRays        bare rtcOccluded1 queries from those paths' vertices to the light
+//   *Streams          the same buffers through the stream calls the path tracer makes
+//                     (rtcIntersect1M / rtcOccluded1M, 256 rays per call; camera rays in
+//                     16×16 tile order, flagged coherent)
 //   PathTracer        max_bounces 5, one sample per pixel per iteration
 //   PathTracerEfficiency  the path tracer's time against the bare Embree time for the same
 //                     number of camera, bounce and shadow rays, measured in the same run
@@ -39,6 +42,7 @@ struct BenchScene {
   std::unique_ptr<SceneView> view;
   std::unique_ptr<Camera> camera;
   std::vector<Ray> camera_rays, bounce_rays, shadow_rays;
+  std::vector<Ray> tiled_camera_rays;  // camera_rays in the path tracer's 16×16 tile order
 };
 
 // Scenes are loaded once per process and kept (benchmarks run many times).
@@ -80,6 +84,12 @@ BenchScene& bench_scene(const std::string& name) {
           }
         }
       }
+      for (int ty = 0; ty < kResolution; ty += kTileSize)
+        for (int tx = 0; tx < kResolution; tx += kTileSize)
+          for (int y = ty; y < ty + kTileSize; ++y)
+            for (int x = tx; x < tx + kTileSize; ++x)
+              b->tiled_camera_rays.push_back(
+                  b->camera_rays[static_cast<size_t>(y * kResolution + x)]);
       return b;
     }();
   return *slot;
@@ -121,6 +131,51 @@ double trace_shadows(const BenchScene& b) {
                       [&](const Ray& r) { benchmark::DoNotOptimize(b.view->occluded(r)); });
 }
 
+// The stream calls' batch: one 16×16 tile, as in the path tracer.
+constexpr size_t kStreamBatch = 256;
+
+// Traces a ray buffer in parallel chunks of kStreamBatch rays, one stream call per chunk
+// (the buffer's tail, less than one chunk, included); returns the seconds taken.
+template <class StreamQuery>
+double trace_stream_buffer(const std::vector<Ray>& rays, StreamQuery&& query) {
+  const size_t chunks = (rays.size() + kStreamBatch - 1) / kStreamBatch;
+  const auto start = Clock::now();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, chunks, 4),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      FlushDenormalsGuard guard;
+                      for (size_t c = range.begin(); c != range.end(); ++c) {
+                        const size_t first = c * kStreamBatch;
+                        query(&rays[first], std::min(kStreamBatch, rays.size() - first));
+                      }
+                    });
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+double stream_camera(const BenchScene& b) {
+  return trace_stream_buffer(b.tiled_camera_rays, [&](const Ray* rays, size_t n) {
+    thread_local std::vector<RTCRayHit> scratch;
+    float distances[kStreamBatch];
+    b.view->nearest_hit_distances(rays, n, true, scratch, distances);
+    benchmark::DoNotOptimize(distances[0]);
+  });
+}
+double stream_bounces(const BenchScene& b) {
+  return trace_stream_buffer(b.bounce_rays, [&](const Ray* rays, size_t n) {
+    thread_local std::vector<RTCRayHit> scratch;
+    float distances[kStreamBatch];
+    b.view->nearest_hit_distances(rays, n, false, scratch, distances);
+    benchmark::DoNotOptimize(distances[0]);
+  });
+}
+double stream_shadows(const BenchScene& b) {
+  return trace_stream_buffer(b.shadow_rays, [&](const Ray* rays, size_t n) {
+    thread_local std::vector<RTCRay> scratch;
+    uint8_t blocked[kStreamBatch];
+    b.view->occluded_stream(rays, n, scratch, blocked);
+    benchmark::DoNotOptimize(blocked[0]);
+  });
+}
+
 void report_rate(benchmark::State& state, size_t items_per_iteration, const char* name) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * items_per_iteration));
   state.counters[name] = benchmark::Counter(
@@ -151,6 +206,33 @@ void ShadowRays(benchmark::State& state, const char* scene) {
   report_rate(state, b.shadow_rays.size(), "rays_per_s");
 }
 BENCHMARK_CAPTURE(ShadowRays, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+void CameraRayStreams(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
+  for (auto _ : state) state.SetIterationTime(stream_camera(b));
+  report_rate(state, b.camera_rays.size(), "rays_per_s");
+}
+BENCHMARK_CAPTURE(CameraRayStreams, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+void DiffuseBounceRayStreams(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
+  for (auto _ : state) state.SetIterationTime(stream_bounces(b));
+  report_rate(state, b.bounce_rays.size(), "rays_per_s");
+}
+BENCHMARK_CAPTURE(DiffuseBounceRayStreams, cornell_box, "cornell-box")
+    ->UseManualTime()
+    ->Unit(benchmark::kMillisecond);
+
+void ShadowRayStreams(benchmark::State& state, const char* scene) {
+  const BenchScene& b = bench_scene(scene);
+  for (auto _ : state) state.SetIterationTime(stream_shadows(b));
+  report_rate(state, b.shadow_rays.size(), "rays_per_s");
+}
+BENCHMARK_CAPTURE(ShadowRayStreams, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
 
@@ -196,7 +278,10 @@ BENCHMARK_CAPTURE(PathTracer, cornell_box, "cornell-box")
     ->Unit(benchmark::kMillisecond);
 
 // Each iteration renders one sample per pixel and then times the bare Embree queries on
-// buffers of the three ray kinds, so both are measured under the same machine load.
+// buffers of the three ray kinds, so both are measured under the same machine load. The
+// bare buffers go through the stream calls the path tracer makes (same API, same batch of
+// 256); the `_single` counters time them as one call per ray instead (rtcIntersect1 /
+// rtcOccluded1), for comparison.
 //   target_ratio  the path tracer's rays/s over bare Embree's rate for incoherent (diffuse
 //                 bounce) rays: issue 10's target (≥ 0.8)
 //   efficiency    stricter: the bare time for the path tracer's own ray counts,
@@ -208,9 +293,13 @@ void PathTracerEfficiency(benchmark::State& state, const char* scene) {
   const BenchScene& b = bench_scene(scene);
   auto tracer = make_path_tracer(b, "5");
   Film film(kResolution, kResolution);
-  double path_seconds = 0.0, bare_seconds = 0.0, bounce_seconds = 0.0;
-  double path_cpu = 0.0, bare_cpu = 0.0, bounce_cpu = 0.0;
+  // Seconds summed over the iterations: [0] stream calls, [1] single-ray calls.
+  struct Sums {
+    double bare = 0.0, bare_cpu = 0.0, bounce = 0.0, bounce_cpu = 0.0;
+  } sums[2];
+  double path_seconds = 0.0, path_cpu = 0.0;
   uint64_t bounce_rays = 0, previous_camera = 0, previous_extension = 0, previous_shadow = 0;
+  const auto n = [](const std::vector<Ray>& rays) { return static_cast<double>(rays.size()); };
   for (auto _ : state) {
     const double cpu_start = process_cpu_seconds();
     const auto start = Clock::now();
@@ -221,38 +310,47 @@ void PathTracerEfficiency(benchmark::State& state, const char* scene) {
     path_seconds += t;
     path_cpu += t_cpu;
     const auto stats = tracer->stats();
-    const uint64_t camera = stats["camera_rays"].get<uint64_t>() - previous_camera;
-    const uint64_t extension = stats["extension_rays"].get<uint64_t>() - previous_extension;
-    const uint64_t shadow = stats["shadow_rays"].get<uint64_t>() - previous_shadow;
-    previous_camera += camera;
-    previous_extension += extension;
-    previous_shadow += shadow;
-    const double c0 = process_cpu_seconds();
-    const double t_camera = trace_camera(b);
-    const double c1 = process_cpu_seconds();
-    const double t_bounce = trace_bounces(b);
-    const double c2 = process_cpu_seconds();
-    const double t_shadow = trace_shadows(b);
-    const double c3 = process_cpu_seconds();
-    const auto n = [](const std::vector<Ray>& rays) { return static_cast<double>(rays.size()); };
-    bare_seconds += static_cast<double>(camera) * t_camera / n(b.camera_rays) +
-                    static_cast<double>(extension) * t_bounce / n(b.bounce_rays) +
-                    static_cast<double>(shadow) * t_shadow / n(b.shadow_rays);
-    bare_cpu += static_cast<double>(camera) * (c1 - c0) / n(b.camera_rays) +
-                static_cast<double>(extension) * (c2 - c1) / n(b.bounce_rays) +
-                static_cast<double>(shadow) * (c3 - c2) / n(b.shadow_rays);
-    bounce_seconds += t_bounce;
-    bounce_cpu += c2 - c1;
+    const double camera =
+        static_cast<double>(stats["camera_rays"].get<uint64_t>() - previous_camera);
+    const double extension =
+        static_cast<double>(stats["extension_rays"].get<uint64_t>() - previous_extension);
+    const double shadow =
+        static_cast<double>(stats["shadow_rays"].get<uint64_t>() - previous_shadow);
+    previous_camera = stats["camera_rays"].get<uint64_t>();
+    previous_extension = stats["extension_rays"].get<uint64_t>();
+    previous_shadow = stats["shadow_rays"].get<uint64_t>();
+    for (int single = 0; single < 2; ++single) {
+      const double c0 = process_cpu_seconds();
+      const double t_camera = single ? trace_camera(b) : stream_camera(b);
+      const double c1 = process_cpu_seconds();
+      const double t_bounce = single ? trace_bounces(b) : stream_bounces(b);
+      const double c2 = process_cpu_seconds();
+      const double t_shadow = single ? trace_shadows(b) : stream_shadows(b);
+      const double c3 = process_cpu_seconds();
+      Sums& sum = sums[single];
+      sum.bare += camera * t_camera / n(b.camera_rays) + extension * t_bounce / n(b.bounce_rays) +
+                  shadow * t_shadow / n(b.shadow_rays);
+      sum.bare_cpu += camera * (c1 - c0) / n(b.camera_rays) +
+                      extension * (c2 - c1) / n(b.bounce_rays) +
+                      shadow * (c3 - c2) / n(b.shadow_rays);
+      sum.bounce += t_bounce;
+      sum.bounce_cpu += c2 - c1;
+    }
     bounce_rays += b.bounce_rays.size();
   }
   const double path_rays = tracer->stats()["rays_cast"].get<double>();
   const double bounce = static_cast<double>(bounce_rays);
-  state.counters["target_ratio"] = (path_rays / path_seconds) / (bounce / bounce_seconds);
-  state.counters["target_ratio_cpu"] = (path_rays / path_cpu) / (bounce / bounce_cpu);
-  state.counters["efficiency"] = bare_seconds / path_seconds;
-  state.counters["efficiency_cpu"] = bare_cpu / path_cpu;
+  for (int single = 0; single < 2; ++single) {
+    const Sums& sum = sums[single];
+    const std::string suffix = single ? "_single" : "";
+    state.counters["target_ratio" + suffix] = (path_rays / path_seconds) / (bounce / sum.bounce);
+    state.counters["target_ratio_cpu" + suffix] =
+        (path_rays / path_cpu) / (bounce / sum.bounce_cpu);
+    state.counters["efficiency" + suffix] = sum.bare / path_seconds;
+    state.counters["efficiency_cpu" + suffix] = sum.bare_cpu / path_cpu;
+    state.counters["bare_incoherent_rays_per_s" + suffix] = bounce / sum.bounce;
+  }
   state.counters["path_rays_per_s"] = benchmark::Counter(path_rays, benchmark::Counter::kIsRate);
-  state.counters["bare_incoherent_rays_per_s"] = bounce / bounce_seconds;
 }
 BENCHMARK_CAPTURE(PathTracerEfficiency, cornell_box, "cornell-box")
     ->UseManualTime()

@@ -12,10 +12,6 @@ namespace gibench {
 
 namespace {
 
-// Shadow rays stop this fraction short of their target: Embree does not guarantee hits
-// exactly at tfar, and the target point itself lies on (or is offset from) a surface.
-constexpr float kShadowRayShortening = 1e-4f;
-
 RTCRay to_embree(const Ray& ray) {
   RTCRay out;
   out.org_x = ray.origin.x;
@@ -252,6 +248,57 @@ bool SceneView::intersect(const Ray& ray, SurfaceHit& hit, bool coherent) const 
   return true;
 }
 
+namespace {
+void trace_stream(RTCScene scene, const Ray* rays, size_t n, bool coherent,
+                  std::vector<RTCRayHit>& scratch) {
+  scratch.resize(n);
+  if (n == 0) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags =
+      coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  for (size_t i = 0; i < n; ++i) {
+    RTCRayHit& rayhit = scratch[i];
+    rayhit.ray = to_embree(rays[i]);
+    rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+    rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+    for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
+      rayhit.hit.instID[level] = RTC_INVALID_GEOMETRY_ID;
+  }
+  rtcIntersect1M(scene, &context, scratch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
+}
+}  // namespace
+
+void SceneView::intersect_stream(const Ray* rays, size_t n, bool coherent,
+                                 std::vector<RTCRayHit>& scratch, SurfaceHit* hits,
+                                 uint8_t* found) const {
+  trace_stream(top_->scene, rays, n, coherent, scratch);
+  for (size_t i = 0; i < n; ++i) {
+    found[i] = scratch[i].hit.geomID != RTC_INVALID_GEOMETRY_ID;
+    if (found[i]) fill_hit(rays[i], scratch[i], hits[i]);
+  }
+}
+
+void SceneView::nearest_hit_distances(const Ray* rays, size_t n, bool coherent,
+                                      std::vector<RTCRayHit>& scratch, float* distances) const {
+  trace_stream(top_->scene, rays, n, coherent, scratch);
+  for (size_t i = 0; i < n; ++i)
+    distances[i] =
+        scratch[i].hit.geomID == RTC_INVALID_GEOMETRY_ID ? kInfinity : scratch[i].ray.tfar;
+}
+
+void SceneView::occluded_stream(const Ray* rays, size_t n, std::vector<RTCRay>& scratch,
+                                uint8_t* blocked) const {
+  if (n == 0) return;
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  scratch.resize(n);
+  for (size_t i = 0; i < n; ++i) scratch[i] = to_embree(rays[i]);
+  rtcOccluded1M(top_->scene, &context, scratch.data(), static_cast<unsigned>(n), sizeof(RTCRay));
+  for (size_t i = 0; i < n; ++i) blocked[i] = scratch[i].tfar < 0.0f;
+}
+
 bool SceneView::occluded(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
@@ -350,39 +397,6 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
                     ? -1
                     : first_emitter + static_cast<int32_t>(
                                           shape->kind == ShapeKind::Mesh ? rayhit.hit.primID : 0);
-}
-
-Ray SceneView::spawn_ray(const SurfaceHit& hit, const vec3& direction) const {
-  Ray ray;
-  ray.origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal, direction);
-  ray.direction = direction;
-  return ray;
-}
-
-namespace {
-Ray ray_between(const vec3& origin, const vec3& target) {
-  Ray ray;
-  ray.origin = origin;
-  const vec3 d = target - origin;
-  const float distance = glm::length(d);
-  ray.direction = d / distance;
-  ray.t_max = distance * (1.0f - kShadowRayShortening);
-  return ray;
-}
-}  // namespace
-
-Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target) const {
-  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
-                                        target - hit.position);
-  return ray_between(origin, target);
-}
-
-Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target, const vec3& target_normal,
-                            const vec3& target_error) const {
-  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
-                                        target - hit.position);
-  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, origin - target);
-  return ray_between(origin, pulled);
 }
 
 }  // namespace gibench

@@ -15,6 +15,7 @@
 
 #include "common/math.h"
 #include "common/ray.h"
+#include "common/ray_spawn.h"
 #include "common/scene.h"
 
 namespace gibench {
@@ -71,6 +72,20 @@ class SceneView {
   float nearest_hit_distance(const Ray& ray, bool coherent = false) const;
   // Whether anything blocks the ray within [t_min, t_max].
   bool occluded(const Ray& ray) const;
+  // `intersect` for n rays in one Embree stream call (rtcIntersect1M); found[i] says whether
+  // hits[i] holds a hit. `scratch` is the caller's buffer for Embree's ray records, reused
+  // between calls. Coherent streams (camera rays in tile order) let Embree trace packets.
+  void intersect_stream(const Ray* rays, size_t n, bool coherent, std::vector<RTCRayHit>& scratch,
+                        SurfaceHit* hits, uint8_t* found) const;
+  // `occluded` for n rays in one rtcOccluded1M call: blocked[i] = 1 when ray i is blocked.
+  // Always an incoherent stream: flagged coherent, Embree 3.13.5 traced shadow rays as
+  // packets more slowly (docs/performance.md) and, in one test scene with instanced analytic
+  // shapes, never returned.
+  void occluded_stream(const Ray* rays, size_t n, std::vector<RTCRay>& scratch,
+                       uint8_t* blocked) const;
+  // The bare stream query, for measuring Embree's own rate: first-hit distances.
+  void nearest_hit_distances(const Ray* rays, size_t n, bool coherent,
+                             std::vector<RTCRayHit>& scratch, float* distances) const;
 
   // A ray leaving `hit` in `direction`, its origin offset to the side it leaves towards.
   Ray spawn_ray(const SurfaceHit& hit, const vec3& direction) const;
@@ -115,5 +130,27 @@ class SceneView {
   float bounds_radius_ = 0.0f;
   size_t geometry_bytes_ = 0;
 };
+
+// The ray-spawn routines, inline: every path vertex calls them.
+inline Ray SceneView::spawn_ray(const SurfaceHit& hit, const vec3& direction) const {
+  Ray ray;
+  ray.origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal, direction);
+  ray.direction = direction;
+  return ray;
+}
+
+inline Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target) const {
+  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
+                                        target - hit.position);
+  return ray_between(origin, target);
+}
+
+inline Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target,
+                                   const vec3& target_normal, const vec3& target_error) const {
+  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
+                                        target - hit.position);
+  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, origin - target);
+  return ray_between(origin, pulled);
+}
 
 }  // namespace gibench

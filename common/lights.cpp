@@ -66,11 +66,24 @@ float LightSampler::selection_probability(size_t light) const {
   return probability_.at(light);
 }
 
+size_t LightSampler::pick(float u_select) const {
+  // std::upper_bound without branches: each halving step is a conditional move, so a random
+  // u_select costs no mispredicted jumps (with two lights, the plain search mispredicted every
+  // other sample). Khuong & Morin 2017, "Array Layouts for Comparison-Based Searching", §3.
+  const float* base = cdf_.data();
+  size_t n = cdf_.size();
+  while (n > 1) {
+    const size_t half = n / 2;
+    base = base[half] <= u_select ? base + half : base;
+    n -= half;
+  }
+  const size_t first_greater = static_cast<size_t>(base - cdf_.data()) + (*base <= u_select);
+  return std::min(first_greater, lights_.size() - 1);
+}
+
 bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample& out) const {
   if (lights_.empty()) return false;
-  const size_t light = std::min<size_t>(
-      static_cast<size_t>(std::upper_bound(cdf_.begin(), cdf_.end(), u_select) - cdf_.begin()),
-      lights_.size() - 1);
+  const size_t light = pick(u_select);
   const float select = probability_[light];
   const Entry& entry = lights_[light];
   const Scene& scene = view_.scene();
@@ -149,7 +162,7 @@ bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample&
   const vec3 d = out.point - from;
   const float distance2 = glm::dot(d, d);
   if (!(distance2 > 0.0f)) return false;
-  out.wi = d / std::sqrt(distance2);
+  out.wi = d * (1.0f / std::sqrt(distance2));
   const float cos_light = glm::dot(-out.wi, out.normal);
   if (!e.two_sided && cos_light <= 0.0f) return false;
   if (cos_light == 0.0f) return false;

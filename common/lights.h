@@ -45,6 +45,11 @@ class LightSampler {
 
   // Probability of choosing each light (for tests).
   float selection_probability(size_t light) const;
+  // The light that `sample` uses for u_select ∈ [0, 1): the one whose interval of the
+  // cumulative selection probabilities holds it (std::upper_bound on them).
+  size_t pick(float u_select) const;
+  // The cumulative selection probabilities, one per light, the last exactly 1.
+  const std::vector<float>& cumulative_probabilities() const { return cdf_; }
 
  private:
   enum class Kind { Emitter, Point, Directional };

@@ -14,6 +14,7 @@
 #include <cmath>
 
 #include "common/math.h"
+#include "common/ray.h"
 
 namespace gibench {
 
@@ -57,14 +58,28 @@ inline vec3 offset_ray_origin(const vec3& p, const vec3& error, const vec3& n,
   vec3 offset = d * n;
   if (glm::dot(towards, n) < 0.0f) offset = -offset;
   vec3 origin = p + offset;
+  // Selects rather than branches: the signs of the offset's components change from hit to
+  // hit (which wall, which side), so jumps on them would be mispredicted.
   for (int i = 0; i < 3; ++i) {
-    if (offset[i] > 0.0f) {
-      origin[i] = next_float_up(origin[i]);
-    } else if (offset[i] < 0.0f) {
-      origin[i] = next_float_down(origin[i]);
-    }
+    const float up = next_float_up(origin[i]), down = next_float_down(origin[i]);
+    origin[i] = offset[i] > 0.0f ? up : (offset[i] < 0.0f ? down : origin[i]);
   }
   return origin;
+}
+
+// Shadow rays stop this fraction short of their target: Embree does not guarantee hits
+// exactly at tfar, and the target point itself lies on (or is offset from) a surface.
+inline constexpr float kShadowRayShortening = 1e-4f;
+
+// The segment from `origin` towards `target`, stopping just short of it.
+inline Ray ray_between(const vec3& origin, const vec3& target) {
+  Ray ray;
+  ray.origin = origin;
+  const vec3 d = target - origin;
+  const float distance = glm::length(d);
+  ray.direction = d * (1.0f / distance);
+  ray.t_max = distance * (1.0f - kShadowRayShortening);
+  return ray;
 }
 
 }  // namespace gibench

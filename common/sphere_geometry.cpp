@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/user_geometry.h"
+
 namespace gibench {
 
 std::optional<SphereRoots> intersect_sphere(const Sphere& sphere, const vec3& origin,
@@ -43,46 +45,34 @@ void sphere_bounds(const RTCBoundsFunctionArguments* args) {
   out->upper_z = sphere->center.z + sphere->radius;
 }
 
-// gibench only issues single rays (rtcIntersect1 / rtcOccluded1), so N is 1 here.
 void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
-  if (args->N != 1 || args->valid[0] == 0) return;
   const auto* sphere = static_cast<const Sphere*>(args->geometryUserPtr);
-  RTCRayHit* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  RTCRay& ray = rayhit->ray;
-  const vec3 origin(ray.org_x, ray.org_y, ray.org_z);
-  const vec3 direction(ray.dir_x, ray.dir_y, ray.dir_z);
-  const auto roots = intersect_sphere(*sphere, origin, direction);
-  if (!roots) return;
-  double t = roots->t0;
-  if (t <= ray.tnear || t >= ray.tfar) t = roots->t1;
-  if (t <= ray.tnear || t >= ray.tfar) return;
-  ray.tfar = static_cast<float>(t);
-  RTCHit& hit = rayhit->hit;
-  const glm::dvec3 p = glm::dvec3(origin) + t * glm::dvec3(direction);
-  const glm::dvec3 n = p - glm::dvec3(sphere->center);
-  hit.Ng_x = static_cast<float>(n.x);
-  hit.Ng_y = static_cast<float>(n.y);
-  hit.Ng_z = static_cast<float>(n.z);
-  hit.u = 0.0f;
-  hit.v = 0.0f;
-  hit.primID = args->primID;
-  hit.geomID = args->geomID;
-  // User geometry must record the instance it was reached through itself.
-  for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
-    hit.instID[level] = args->context->instID[level];
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const UserRayLane ray = user_ray_lane(rays, args->N, i);
+    const auto roots = intersect_sphere(*sphere, ray.origin, ray.direction);
+    if (!roots) continue;
+    double t = roots->t0;
+    if (t <= ray.t_near || t >= ray.t_far) t = roots->t1;
+    if (t <= ray.t_near || t >= ray.t_far) continue;
+    const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
+    const glm::dvec3 n = p - glm::dvec3(sphere->center);
+    write_user_hit(args, i, static_cast<float>(t), vec3(n), 0.0f, 0.0f);
+  }
 }
 
 void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
-  if (args->N != 1 || args->valid[0] == 0) return;
   const auto* sphere = static_cast<const Sphere*>(args->geometryUserPtr);
-  RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
-  const vec3 origin(ray->org_x, ray->org_y, ray->org_z);
-  const vec3 direction(ray->dir_x, ray->dir_y, ray->dir_z);
-  const auto roots = intersect_sphere(*sphere, origin, direction);
-  if (!roots) return;
-  const bool hit0 = roots->t0 > ray->tnear && roots->t0 < ray->tfar;
-  const bool hit1 = roots->t1 > ray->tnear && roots->t1 < ray->tfar;
-  if (hit0 || hit1) ray->tfar = -kInfinity;  // Embree's convention for "occluded"
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const UserRayLane ray = user_ray_lane(args->ray, args->N, i);
+    const auto roots = intersect_sphere(*sphere, ray.origin, ray.direction);
+    if (!roots) continue;
+    const bool hit0 = roots->t0 > ray.t_near && roots->t0 < ray.t_far;
+    const bool hit1 = roots->t1 > ray.t_near && roots->t1 < ray.t_far;
+    if (hit0 || hit1) mark_occluded(args, i);
+  }
 }
 
 }  // namespace

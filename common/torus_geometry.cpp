@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/user_geometry.h"
+
 namespace gibench {
 
 namespace {
@@ -172,45 +174,34 @@ void torus_bounds(const RTCBoundsFunctionArguments* args) {
   out->upper_z = torus->center.z + outer;
 }
 
-// gibench only issues single rays (rtcIntersect1 / rtcOccluded1), so N is 1 here.
 void torus_intersect(const RTCIntersectFunctionNArguments* args) {
-  if (args->N != 1 || args->valid[0] == 0) return;
   const auto* torus = static_cast<const Torus*>(args->geometryUserPtr);
-  RTCRayHit* rayhit = reinterpret_cast<RTCRayHit*>(args->rayhit);
-  RTCRay& ray = rayhit->ray;
-  const vec3 origin(ray.org_x, ray.org_y, ray.org_z);
-  const vec3 direction(ray.dir_x, ray.dir_y, ray.dir_z);
-  for (const double t : intersect_torus(*torus, origin, direction)) {
-    if (t <= ray.tnear) continue;
-    if (t >= ray.tfar) return;
-    ray.tfar = static_cast<float>(t);
-    const glm::dvec3 p = glm::dvec3(origin) + t * glm::dvec3(direction);
-    const vec2 angles = torus_angles(*torus, p);
-    const vec3 n = torus_normal(angles.x, angles.y);
-    RTCHit& hit = rayhit->hit;
-    hit.Ng_x = n.x;
-    hit.Ng_y = n.y;
-    hit.Ng_z = n.z;
-    hit.u = angles.x;
-    hit.v = angles.y;
-    hit.primID = args->primID;
-    hit.geomID = args->geomID;
-    for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
-      hit.instID[level] = args->context->instID[level];
-    return;
+  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const UserRayLane ray = user_ray_lane(rays, args->N, i);
+    for (const double t : intersect_torus(*torus, ray.origin, ray.direction)) {
+      if (t <= ray.t_near) continue;
+      if (t >= ray.t_far) break;
+      const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
+      const vec2 angles = torus_angles(*torus, p);
+      write_user_hit(args, i, static_cast<float>(t), torus_normal(angles.x, angles.y), angles.x,
+                     angles.y);
+      break;
+    }
   }
 }
 
 void torus_occluded(const RTCOccludedFunctionNArguments* args) {
-  if (args->N != 1 || args->valid[0] == 0) return;
   const auto* torus = static_cast<const Torus*>(args->geometryUserPtr);
-  RTCRay* ray = reinterpret_cast<RTCRay*>(args->ray);
-  const vec3 origin(ray->org_x, ray->org_y, ray->org_z);
-  const vec3 direction(ray->dir_x, ray->dir_y, ray->dir_z);
-  for (const double t : intersect_torus(*torus, origin, direction)) {
-    if (t > ray->tnear && t < ray->tfar) {
-      ray->tfar = -kInfinity;  // Embree's convention for "occluded"
-      return;
+  for (unsigned i = 0; i < args->N; ++i) {
+    if (args->valid[i] == 0) continue;
+    const UserRayLane ray = user_ray_lane(args->ray, args->N, i);
+    for (const double t : intersect_torus(*torus, ray.origin, ray.direction)) {
+      if (t > ray.t_near && t < ray.t_far) {
+        mark_occluded(args, i);
+        break;
+      }
     }
   }
 }

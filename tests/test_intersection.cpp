@@ -2,9 +2,12 @@
 // instances, including grazing rays, plus the robust ray-spawn offset.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include "common/accel.h"
 #include "common/ray_spawn.h"
 #include "common/sphere_geometry.h"
+#include "common/torus_geometry.h"
 #include "scene_builders.h"
 
 namespace gibench {
@@ -270,6 +273,73 @@ TEST(Occlusion, ShadowRaysSeeBlockersButNotTheirEnds) {
   ASSERT_TRUE(view.intersect(make_ray(vec3(1.0f, 2.0f, 0.0f), vec3(0, -1, 0)), blocker_hit));
   EXPECT_FALSE(view.occluded(view.spawn_ray_to(
       floor_hit, blocker_hit.position, blocker_hit.geometric_normal, blocker_hit.position_error)));
+}
+
+// The stream queries (rtcIntersect1M / rtcOccluded1M) answer exactly as the single-ray ones.
+// A coherent stream is traced as packets, in which Embree hands the analytic shapes' callbacks
+// several rays at once: a callback that handled one lane only made whole packets miss the
+// spheres (caught here, in the path tracer's camera rays).
+TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(make_sphere(vec3(-1.5f, 0.0f, 6.0f), 1.0f, 0));
+  Shape torus;
+  torus.kind = ShapeKind::Torus;
+  torus.json_path = "test torus";
+  torus.torus = Torus{vec3(1.5f, 0.0f, 6.0f), 0.8f, 0.3f};
+  torus.material = 0;
+  scene.shapes.push_back(torus);
+  scene.shapes.push_back(
+      make_quad(vec3(-4, -4, 9), vec3(4, -4, 9), vec3(4, 4, 9), vec3(-4, 4, 9), 0));
+  Prototype prototype;
+  prototype.shapes.push_back(make_sphere(vec3(0.0f), 0.5f, 0));
+  scene.prototypes.push_back(prototype);
+  Instance instance;
+  instance.object_to_world = glm::translate(mat4(1.0f), vec3(0.0f, 1.8f, 5.0f));
+  scene.instances.push_back(instance);
+  const SceneView view(scene);
+
+  // A 32×32 grid of camera-like rays from the origin, in scanline order (coherent). The grid
+  // is offset so that no ray meets the quad's diagonal exactly: on an edge shared by two
+  // triangles, Embree's packet and single-ray kernels may each report either triangle.
+  std::vector<Ray> rays;
+  for (int y = 0; y < 32; ++y)
+    for (int x = 0; x < 32; ++x)
+      rays.push_back(make_ray(vec3(0.0f), vec3((x - 15.3f) / 32.0f, (y - 15.55f) / 32.0f, 1.0f)));
+  for (const bool coherent : {true, false}) {
+    std::vector<RTCRayHit> scratch;
+    std::vector<SurfaceHit> hits(rays.size());
+    std::vector<uint8_t> found(rays.size());
+    view.intersect_stream(rays.data(), rays.size(), coherent, scratch, hits.data(), found.data());
+    size_t analytic_hits = 0;
+    for (size_t i = 0; i < rays.size(); ++i) {
+      SurfaceHit single;
+      const bool single_found = view.intersect(rays[i], single, coherent);
+      ASSERT_EQ(bool(found[i]), single_found) << i << " coherent " << coherent;
+      if (!single_found) continue;
+      EXPECT_EQ(hits[i].t, single.t) << i;
+      EXPECT_EQ(hits[i].position, single.position) << i;
+      EXPECT_EQ(hits[i].geometric_normal, single.geometric_normal) << i;
+      EXPECT_EQ(hits[i].primitive, single.primitive) << i;
+      if (single.primitive != 2u && single.primitive != 3u) ++analytic_hits;  // not the quad
+    }
+    EXPECT_GT(analytic_hits, 100u);  // the grid does reach the sphere, torus and instance
+
+    // Shadow rays from the quad's hits back to the origin: blocked where a shape is between.
+    std::vector<Ray> shadows;
+    for (size_t i = 0; i < rays.size(); ++i)
+      if (found[i] && (hits[i].primitive == 2u || hits[i].primitive == 3u))
+        shadows.push_back(view.spawn_ray_to(hits[i], vec3(0.0f, 0.0f, 0.5f)));
+    std::vector<RTCRay> shadow_scratch;
+    std::vector<uint8_t> blocked(shadows.size());
+    view.occluded_stream(shadows.data(), shadows.size(), shadow_scratch, blocked.data());
+    size_t blocked_count = 0;
+    for (size_t i = 0; i < shadows.size(); ++i) {
+      EXPECT_EQ(bool(blocked[i]), view.occluded(shadows[i])) << i;
+      blocked_count += blocked[i];
+    }
+    EXPECT_GT(blocked_count, 0u);
+    EXPECT_LT(blocked_count, shadows.size());
+  }
 }
 
 }  // namespace

@@ -2,6 +2,10 @@
 // densities, the MIS pdf against the sampler's own, and power-proportional light selection.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 #include "chi2.h"
 #include "common/lights.h"
 #include "common/sampling.h"
@@ -185,6 +189,35 @@ TEST(LightSampling, SelectionIsProportionalToPower) {
   EXPECT_TRUE(s.is_delta);
   EXPECT_NEAR(s.radiance.x, 1.0f / 9.0f, 1e-6f);
   EXPECT_NEAR(s.pdf, 8.0f / 9.0f, 1e-6f);
+}
+
+// pick() is a branch-free std::upper_bound; it must choose exactly as the plain search over
+// the cumulative selection probabilities, for every light count (odd, even, powers of two),
+// at the interval ends, and for u just below 1.
+TEST(LightSampling, PickIsTheUpperBoundOfTheCumulativeProbabilities) {
+  for (size_t count = 1; count <= 9; ++count) {
+    Scene scene;
+    add_material(scene, MaterialKind::Diffuse, Color(0.5f));
+    for (size_t i = 0; i < count; ++i)  // unequal powers 1, 2, 3, ...
+      scene.point_lights.push_back(
+          {vec3(static_cast<float>(i), 3.0f, 0.0f), Color(static_cast<float>(i + 1))});
+    const SceneView view(scene);
+    const LightSampler lights(view);
+    ASSERT_EQ(lights.count(), count);
+    const std::vector<float>& cdf = lights.cumulative_probabilities();
+    ASSERT_EQ(cdf.size(), count);
+    ASSERT_EQ(cdf.back(), 1.0f);
+    std::vector<float> us = {0.0f, 0x1.fffffep-1f};
+    for (float c : cdf) us.insert(us.end(), {c, std::nextafter(c, 0.0f), std::nextafter(c, 1.0f)});
+    for (int k = 0; k < 1000; ++k) us.push_back(static_cast<float>(k) / 1000.0f);
+    for (float u : us) {
+      if (!(u < 1.0f)) continue;
+      const size_t expected = std::min<size_t>(
+          static_cast<size_t>(std::upper_bound(cdf.begin(), cdf.end(), u) - cdf.begin()),
+          count - 1);
+      ASSERT_EQ(lights.pick(u), expected) << "count " << count << " u " << u;
+    }
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // paired with a deliberately broken input that it must reject.
 #include <gtest/gtest.h>
 
+#include "algorithms/path/path_tracer.h"
 #include "common/camera.h"
 #include "common/scene_loader.h"
 #include "scene_builders.h"
@@ -249,6 +250,49 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
   // Closed sphere: nothing escapes; with max_bounces 2 and roulette from bounce 3, every path
   // ends at the bounce limit.
   EXPECT_EQ(stats["paths_ended"]["max_bounces"], paths);
+}
+
+// advance() moves a tile's paths together, one vertex per step, through Embree stream calls;
+// radiance() traces one path alone with single-ray queries. Both run the same steps, so every
+// pixel's sums must agree bit for bit, in a scene with mirror and glass spheres (user geometry
+// traced in packets) whose 40×24 film has partial tiles.
+TEST(PathTracer, TileWavefrontEqualsTracingEachPathAlone) {
+  Scene scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/cornell-spheres.json");
+  scene.camera.width = 40;
+  scene.camera.height = 24;
+  const SceneView view(scene);
+  PathTracer tracer;
+  const uint64_t seed = 5;
+  tracer.prepare(view, Settings::resolve(PathTracer::info().settings, {}, "path"), seed);
+  Film batched(40, 24);
+  tracer.advance(batched, 3);
+
+  const Camera camera(scene.camera);
+  Film alone(40, 24);
+  PathTracer::PathCounters counters;
+  for (uint64_t s = 0; s < 3; ++s) {
+    for (int y = 0; y < 24; ++y) {
+      for (int x = 0; x < 40; ++x) {
+        Sampler sampler(seed, static_cast<uint64_t>(y) * 40 + static_cast<uint64_t>(x), s);
+        const vec2 jitter = sampler.next_2d();
+        const Ray ray =
+            camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
+        alone.add_sample(x, y, tracer.radiance(ray, sampler, counters));
+      }
+    }
+  }
+  for (int y = 0; y < 24; ++y) {
+    for (int x = 0; x < 40; ++x) {
+      for (int c = 0; c < 3; ++c) {
+        ASSERT_EQ(batched.pixel(x, y).sum[c], alone.pixel(x, y).sum[c]) << x << "," << y;
+        ASSERT_EQ(batched.pixel(x, y).sum_of_squares[c], alone.pixel(x, y).sum_of_squares[c]);
+      }
+    }
+  }
+  const auto stats = tracer.stats();
+  EXPECT_EQ(stats["camera_rays"].get<uint64_t>(), counters.camera_rays);
+  EXPECT_EQ(stats["extension_rays"].get<uint64_t>(), counters.extension_rays);
+  EXPECT_EQ(stats["shadow_rays"].get<uint64_t>(), counters.shadow_rays);
 }
 
 }  // namespace

@@ -14,12 +14,26 @@
 // Techniques for Monte Carlo Rendering", eq. 8). Delta lights (point, directional) are
 // reachable only by the light sample; specular vertices only by the BSDF sample; the
 // background only by escaping paths. No clamping: every sample goes to the film as computed.
+//
+// Schedule: a tile's paths for one sample index advance together, one vertex per step: one
+// Embree stream call intersects every path still in flight (rtcIntersect1M; the first, the
+// tile's camera rays, flagged coherent so that Embree traces them as packets), one loop
+// shades them, and one stream call answers all their shadow rays (rtcOccluded1M) — the
+// "wavefront" order of Laine, Karras & Aila 2013, "Megakernels Considered Harmful", on the
+// CPU. On cornell-box the camera-ray packets run about 3× and the shadow-ray streams about
+// 1.3–1.6× the single-ray rate (docs/performance.md). A path's arithmetic is the same as
+// tracing it alone (`radiance` runs the same steps with single-ray queries), and so is every
+// sample on the film, bit for bit, except where a ray meets an edge shared by two triangles
+// exactly: Embree's packet and single-ray kernels may then report different triangles.
 #pragma once
 
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <utility>
+#include <vector>
 
+#include "common/accel.h"
 #include "common/algorithm.h"
 #include "common/camera.h"
 #include "common/lights.h"
@@ -44,6 +58,56 @@ class PathTracer final : public Algorithm {
   Color radiance(Ray ray, Sampler& sampler, PathCounters& counters) const;
 
  private:
+  // One camera path in flight: its next ray, what it has gathered, and what the next vertex's
+  // MIS weight needs to know about the previous one.
+  struct PathState {
+    PathState(const Sampler& s, const Ray& r) : sampler(s), ray(r) {}
+    Sampler sampler;
+    Ray ray;
+    Color radiance{0.0f};
+    Color throughput{1.0f};
+    vec3 previous_position{0.0f};
+    float previous_bsdf_pdf = 0.0f;
+    bool previous_specular = true;  // the camera "vertex" counts as specular: no MIS on hit
+    int64_t bounces = 0;
+    // The current vertex's light sample, waiting for its shadow ray: added to `radiance`
+    // when the ray is not blocked.
+    bool shadow_pending = false;
+    Ray shadow_ray;
+    Color shadow_contribution{0.0f};
+  };
+  // One tile's paths for one sample index, and the buffers of the stream calls that advance
+  // them; kept per tile so that no step allocates once the first pass has sized them.
+  struct PathBatch {
+    std::vector<PathState> paths;
+    std::vector<std::pair<int, int>> pixels;  // film pixel of paths[i]
+    std::vector<uint32_t> active;             // indices into paths of those still in flight
+    // Per active slot k (path active[k]) during one step:
+    std::vector<Ray> rays;
+    std::vector<SurfaceHit> hits;
+    std::vector<uint8_t> going_on;  // hits[k] holds a hit; then: the path has not ended
+    std::vector<RTCRayHit> ray_scratch;
+    // The step's shadow rays and the paths they belong to:
+    std::vector<Ray> shadow_rays;
+    std::vector<uint32_t> shadow_paths;
+    std::vector<uint8_t> blocked;
+    std::vector<RTCRay> shadow_scratch;
+  };
+
+  // The steps of one path vertex, in order. `trace` casts the path's ray. `add_emission`
+  // takes its hit (nullptr: the ray escaped), adds what the hit emits, MIS-weighted, and
+  // says whether the path goes on. `sample_light` draws the light sample and leaves its
+  // shadow ray pending with its contribution. `scatter` draws the BSDF sample, applies
+  // Russian roulette, spawns the next ray and says whether the path goes on.
+  // `resolve_shadow` answers the pending shadow ray.
+  bool trace(const PathState& path, SurfaceHit& hit, PathCounters& counters) const;
+  bool add_emission(PathState& path, const SurfaceHit* hit, PathCounters& counters) const;
+  void sample_light(PathState& path, const SurfaceHit& hit, PathCounters& counters) const;
+  void resolve_shadow(PathState& path) const;
+  bool scatter(PathState& path, const SurfaceHit& hit, PathCounters& counters) const;
+  // Runs every path of the batch to its end and adds each to its pixel.
+  void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
+
   const SceneView* view_ = nullptr;
   std::optional<Camera> camera_;
   std::unique_ptr<LightSampler> lights_;
