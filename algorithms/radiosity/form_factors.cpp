@@ -161,15 +161,20 @@ std::vector<Color> reflected_point_light_radiosity(const SceneView& view,
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, out.size()), [&](const tbb::blocked_range<size_t>& r) {
         FlushDenormalsGuard guard;
+        // Counted per task and added once: one counter shared by every ray of every thread
+        // costs the threads a cache-line transfer per ray.
+        FormFactorCounters task;
         for (size_t p = r.begin(); p != r.end(); ++p) {
           Color irradiance(0.0f);
           for (size_t l = 0; l < lights.size(); ++l) {
             Sampler sampler(seed, p, l, kPointLightStream);
             irradiance += point_light_irradiance(view, hierarchy, hierarchy.patch(p), lights[l],
-                                                 samples, sampler, counters);
+                                                 samples, sampler, task);
           }
           out[p] = hierarchy.patch_albedo(p) * irradiance;
         }
+        counters.rays.fetch_add(task.rays.load(), std::memory_order_relaxed);
+        counters.unlocated_hits.fetch_add(task.unlocated_hits.load(), std::memory_order_relaxed);
       });
   return out;
 }

@@ -59,30 +59,41 @@ HierarchicalSolver::HierarchicalSolver(const SceneView& view, const PatchHierarc
   tbb::parallel_for(tbb::blocked_range<size_t>(0, roots.size(), 1),
                     [&](const tbb::blocked_range<size_t>& r) {
                       FlushDenormalsGuard guard;
+                      TaskCounts counts;
                       for (size_t i = r.begin(); i != r.end(); ++i)
                         for (size_t j = i; j < roots.size(); ++j) {
                           Link link;
-                          if (make_link(roots[i], roots[j], link)) per_root[i].push_back(link);
+                          if (make_link(roots[i], roots[j], link, counts))
+                            per_root[i].push_back(link);
                         }
+                      add_counts(counts);
                     });
   for (const auto& links : per_root) links_.insert(links_.end(), links.begin(), links.end());
 }
 
-bool HierarchicalSolver::make_link(uint32_t receiver, uint32_t source, Link& out) const {
+void HierarchicalSolver::add_counts(const TaskCounts& counts) {
+  counters_.rays.fetch_add(counts.rays.rays.load(), std::memory_order_relaxed);
+  counters_.unlocated_hits.fetch_add(counts.rays.unlocated_hits.load(), std::memory_order_relaxed);
+  estimates_.fetch_add(counts.estimates, std::memory_order_relaxed);
+}
+
+bool HierarchicalSolver::make_link(uint32_t receiver, uint32_t source, Link& out,
+                                   TaskCounts& counts) const {
   const Element& p = hierarchy_.element(receiver);
   const Element& q = hierarchy_.element(source);
   if (receiver == source && hierarchy_.surfaces()[p.surface].kind == Surface::Kind::Triangle)
     return false;
   if (!may_face(hierarchy_, p, q) || !may_face(hierarchy_, q, p)) return false;
   Sampler sampler(options_.seed, receiver, source, kLinkStream);
-  const PairFormFactor f = estimate_pair_form_factor(view_, hierarchy_, p, q,
-                                                     options_.samples_per_link, sampler, counters_);
-  estimates_.fetch_add(1, std::memory_order_relaxed);
+  const PairFormFactor f = estimate_pair_form_factor(
+      view_, hierarchy_, p, q, options_.samples_per_link, sampler, counts.rays);
+  ++counts.estimates;
   out = {receiver, source, f.with_visibility, f.unoccluded};
   return true;
 }
 
-void HierarchicalSolver::refine(const Link& link, std::vector<Link>& out) const {
+void HierarchicalSolver::refine(const Link& link, std::vector<Link>& out,
+                                TaskCounts& counts) const {
   const Element& p = hierarchy_.element(link.receiver);
   const Element& q = hierarchy_.element(link.source);
   // BF refinement (Hanrahan et al. §4): the power this link can carry either way,
@@ -103,14 +114,14 @@ void HierarchicalSolver::refine(const Link& link, std::vector<Link>& out) const 
     if (link.receiver == link.source) {
       for (uint32_t d = c; d < 4; ++d) {
         Link child;
-        if (make_link(first + c, first + d, child)) refine(child, out);
+        if (make_link(first + c, first + d, child, counts)) refine(child, out, counts);
       }
       continue;
     }
     Link child;
-    const bool made = split_receiver ? make_link(first + c, link.source, child)
-                                     : make_link(link.receiver, first + c, child);
-    if (made) refine(child, out);
+    const bool made = split_receiver ? make_link(first + c, link.source, child, counts)
+                                     : make_link(link.receiver, first + c, child, counts);
+    if (made) refine(child, out, counts);
   }
 }
 
@@ -165,11 +176,13 @@ void HierarchicalSolver::iterate() {
   tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1),
                     [&](const tbb::blocked_range<size_t>& r) {
                       FlushDenormalsGuard guard;
+                      TaskCounts counts;
                       for (size_t b = r.begin(); b != r.end(); ++b) {
                         const size_t end = std::min(links_.size(), (b + 1) * kLinksPerTask);
                         for (size_t l = b * kLinksPerTask; l < end; ++l)
-                          refine(links_[l], refined[b]);
+                          refine(links_[l], refined[b], counts);
                       }
+                      add_counts(counts);
                     });
   std::vector<Link> next;
   for (const auto& block : refined) next.insert(next.end(), block.begin(), block.end());

@@ -52,8 +52,16 @@ class HierarchicalSolver final : public RadiositySolver {
     float form_factor = 0.0f;           // F_receiver,source with visibility
     float unoccluded = 0.0f;            // the same without visibility (oracle)
   };
-  bool make_link(uint32_t receiver, uint32_t source, Link& out) const;
-  void refine(const Link& link, std::vector<Link>& out) const;
+  // What one parallel task counts while it makes links, added to the solver's totals once
+  // at the task's end: a counter shared by every form-factor ray held two threads to about
+  // 1.5× one in the progressive solver (docs/performance.md).
+  struct TaskCounts {
+    FormFactorCounters rays;
+    uint64_t estimates = 0;
+  };
+  bool make_link(uint32_t receiver, uint32_t source, Link& out, TaskCounts& counts) const;
+  void refine(const Link& link, std::vector<Link>& out, TaskCounts& counts) const;
+  void add_counts(const TaskCounts& counts);
   // gathered[p] = ρ_p Σ F B over p's links, both directions.
   std::vector<Color> gather(const std::vector<Color>& source) const;
   // B of the subtree under `node`, given the radiosity pushed down from its ancestors.
@@ -72,8 +80,8 @@ class HierarchicalSolver final : public RadiositySolver {
   std::vector<Color> point_reflected_;  // per patch: ρ·(point-light irradiance)
   double initial_residual_ = 0.0, residual_ = 0.0;
   uint64_t iterations_ = 0, refined_links_ = 0;
-  mutable FormFactorCounters counters_;
-  mutable std::atomic<uint64_t> estimates_{0};
+  FormFactorCounters counters_;
+  std::atomic<uint64_t> estimates_{0};
 };
 
 }  // namespace gibench::radiosity
