@@ -151,21 +151,19 @@ double trace_stream_buffer(const std::vector<Ray>& rays, StreamQuery&& query) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-double stream_camera(const BenchScene& b) {
-  return trace_stream_buffer(b.tiled_camera_rays, [&](const Ray* rays, size_t n) {
+double stream_intersections(const BenchScene& b, const std::vector<Ray>& buffer, bool coherent) {
+  return trace_stream_buffer(buffer, [&](const Ray* rays, size_t n) {
     thread_local std::vector<RTCRayHit> scratch;
     float distances[kStreamBatch];
-    b.view->nearest_hit_distances(rays, n, true, scratch, distances);
+    b.view->nearest_hit_distances(rays, n, coherent, scratch, distances);
     benchmark::DoNotOptimize(distances[0]);
   });
 }
+double stream_camera(const BenchScene& b) {
+  return stream_intersections(b, b.tiled_camera_rays, true);
+}
 double stream_bounces(const BenchScene& b) {
-  return trace_stream_buffer(b.bounce_rays, [&](const Ray* rays, size_t n) {
-    thread_local std::vector<RTCRayHit> scratch;
-    float distances[kStreamBatch];
-    b.view->nearest_hit_distances(rays, n, false, scratch, distances);
-    benchmark::DoNotOptimize(distances[0]);
-  });
+  return stream_intersections(b, b.bounce_rays, false);
 }
 double stream_shadows(const BenchScene& b) {
   return trace_stream_buffer(b.shadow_rays, [&](const Ray* rays, size_t n) {
@@ -182,56 +180,47 @@ void report_rate(benchmark::State& state, size_t items_per_iteration, const char
       static_cast<double>(state.iterations() * items_per_iteration), benchmark::Counter::kIsRate);
 }
 
-void CameraRays(benchmark::State& state, const char* scene) {
+// One bare buffer per iteration: `time_buffer` traces it and returns the seconds taken.
+void bare_ray_rate(benchmark::State& state, const char* scene,
+                   double (*time_buffer)(const BenchScene&), std::vector<Ray> BenchScene::*buffer) {
   const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(trace_camera(b));
-  report_rate(state, b.camera_rays.size(), "rays_per_s");
+  for (auto _ : state) state.SetIterationTime(time_buffer(b));
+  report_rate(state, (b.*buffer).size(), "rays_per_s");
+}
+
+void CameraRays(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, trace_camera, &BenchScene::camera_rays);
+}
+void DiffuseBounceRays(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, trace_bounces, &BenchScene::bounce_rays);
+}
+void ShadowRays(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, trace_shadows, &BenchScene::shadow_rays);
+}
+void CameraRayStreams(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, stream_camera, &BenchScene::tiled_camera_rays);
+}
+void DiffuseBounceRayStreams(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, stream_bounces, &BenchScene::bounce_rays);
+}
+void ShadowRayStreams(benchmark::State& state, const char* scene) {
+  bare_ray_rate(state, scene, stream_shadows, &BenchScene::shadow_rays);
 }
 BENCHMARK_CAPTURE(CameraRays, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-
-void DiffuseBounceRays(benchmark::State& state, const char* scene) {
-  const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(trace_bounces(b));
-  report_rate(state, b.bounce_rays.size(), "rays_per_s");
-}
 BENCHMARK_CAPTURE(DiffuseBounceRays, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-
-void ShadowRays(benchmark::State& state, const char* scene) {
-  const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(trace_shadows(b));
-  report_rate(state, b.shadow_rays.size(), "rays_per_s");
-}
 BENCHMARK_CAPTURE(ShadowRays, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-
-void CameraRayStreams(benchmark::State& state, const char* scene) {
-  const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(stream_camera(b));
-  report_rate(state, b.camera_rays.size(), "rays_per_s");
-}
 BENCHMARK_CAPTURE(CameraRayStreams, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-
-void DiffuseBounceRayStreams(benchmark::State& state, const char* scene) {
-  const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(stream_bounces(b));
-  report_rate(state, b.bounce_rays.size(), "rays_per_s");
-}
 BENCHMARK_CAPTURE(DiffuseBounceRayStreams, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);
-
-void ShadowRayStreams(benchmark::State& state, const char* scene) {
-  const BenchScene& b = bench_scene(scene);
-  for (auto _ : state) state.SetIterationTime(stream_shadows(b));
-  report_rate(state, b.shadow_rays.size(), "rays_per_s");
-}
 BENCHMARK_CAPTURE(ShadowRayStreams, cornell_box, "cornell-box")
     ->UseManualTime()
     ->Unit(benchmark::kMillisecond);

@@ -220,16 +220,28 @@ void SceneView::collect_emitters() {
 }
 
 namespace {
-void trace(RTCScene scene, const Ray& ray, bool coherent, RTCRayHit& rayhit) {
+RTCIntersectContext intersect_context(bool coherent) {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags =
       coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  return context;
+}
+
+// A ray record for rtcIntersect1 / rtcIntersect1M: the ray, and a hit marked "none".
+RTCRayHit embree_ray_hit(const Ray& ray) {
+  RTCRayHit rayhit;
   rayhit.ray = to_embree(ray);
   rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
   rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
   for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
     rayhit.hit.instID[level] = RTC_INVALID_GEOMETRY_ID;
+  return rayhit;
+}
+
+void trace(RTCScene scene, const Ray& ray, bool coherent, RTCRayHit& rayhit) {
+  RTCIntersectContext context = intersect_context(coherent);
+  rayhit = embree_ray_hit(ray);
   rtcIntersect1(scene, &context, &rayhit);
 }
 }  // namespace
@@ -253,18 +265,8 @@ void trace_stream(RTCScene scene, const Ray* rays, size_t n, bool coherent,
                   std::vector<RTCRayHit>& scratch) {
   scratch.resize(n);
   if (n == 0) return;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags =
-      coherent ? RTC_INTERSECT_CONTEXT_FLAG_COHERENT : RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
-  for (size_t i = 0; i < n; ++i) {
-    RTCRayHit& rayhit = scratch[i];
-    rayhit.ray = to_embree(rays[i]);
-    rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-    rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-    for (unsigned level = 0; level < RTC_MAX_INSTANCE_LEVEL_COUNT; ++level)
-      rayhit.hit.instID[level] = RTC_INVALID_GEOMETRY_ID;
-  }
+  RTCIntersectContext context = intersect_context(coherent);
+  for (size_t i = 0; i < n; ++i) scratch[i] = embree_ray_hit(rays[i]);
   rtcIntersect1M(scene, &context, scratch.data(), static_cast<unsigned>(n), sizeof(RTCRayHit));
 }
 }  // namespace
@@ -290,9 +292,7 @@ void SceneView::nearest_hit_distances(const Ray* rays, size_t n, bool coherent,
 void SceneView::occluded_stream(const Ray* rays, size_t n, std::vector<RTCRay>& scratch,
                                 uint8_t* blocked) const {
   if (n == 0) return;
-  RTCIntersectContext context;
-  rtcInitIntersectContext(&context);
-  context.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+  RTCIntersectContext context = intersect_context(false);
   scratch.resize(n);
   for (size_t i = 0; i < n; ++i) scratch[i] = to_embree(rays[i]);
   rtcOccluded1M(top_->scene, &context, scratch.data(), static_cast<unsigned>(n), sizeof(RTCRay));

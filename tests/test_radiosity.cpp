@@ -684,6 +684,48 @@ TEST(Radiosity, SameImageForOneAndTwoThreads) {
   EXPECT_EQ(mean_absolute_difference(h1, h2), 0.0);
 }
 
+// The solvers count their rays per parallel task and add each task's count once. Whatever
+// the thread count, the totals must be the same and complete: every progressive shot casts
+// exactly rays_per_shot rays (cornell-box has no point light), and every hierarchical link
+// estimate at most samples_per_link, plus the point-light pass's rays.
+TEST(Radiosity, RayCountsAreCompleteForAnyThreadCount) {
+  const auto solver_stats = [](const Scene& scene, const std::string& solver, int threads) {
+    const tbb::global_control limit(tbb::global_control::max_allowed_parallelism,
+                                    static_cast<size_t>(threads));
+    const AlgorithmEntry& entry = find_algorithm("radiosity");
+    const SceneView view(scene);
+    auto a = entry.create();
+    a->prepare(view,
+               Settings::resolve(entry.info().settings, {{"patches", "64"}, {"solver", solver}},
+                                 "radiosity"),
+               3);
+    Film film(scene.camera.width, scene.camera.height);
+    a->advance(film, 3);
+    return a->stats()["solver_stats"];
+  };
+  const Scene room = small_cornell_box();
+  ASSERT_TRUE(room.point_lights.empty());
+  const auto progressive = solver_stats(room, "progressive", 2);
+  EXPECT_GT(progressive["shots"].get<uint64_t>(), 0u);
+  EXPECT_EQ(progressive["form_factor_rays"].get<uint64_t>(),
+            progressive["shots"].get<uint64_t>() * progressive["rays_per_shot"].get<uint64_t>());
+  EXPECT_EQ(progressive["form_factor_rays"],
+            solver_stats(room, "progressive", 1)["form_factor_rays"]);
+
+  Scene lit = room;
+  lit.point_lights.push_back({vec3(278.0f, 400.0f, 279.0f), Color(1e4f)});
+  const auto one = solver_stats(lit, "hierarchical", 1);
+  const auto two = solver_stats(lit, "hierarchical", 2);
+  EXPECT_EQ(one["visibility_rays"], two["visibility_rays"]);
+  EXPECT_EQ(one["form_factor_estimates"], two["form_factor_estimates"]);
+  const auto without_light = solver_stats(room, "hierarchical", 2);
+  const uint64_t link_rays = without_light["visibility_rays"].get<uint64_t>();
+  EXPECT_GT(link_rays, 0u);
+  EXPECT_LE(link_rays, without_light["form_factor_estimates"].get<uint64_t>() *
+                           without_light["samples_per_link"].get<uint64_t>());
+  EXPECT_GT(two["visibility_rays"].get<uint64_t>(), link_rays);  // the point-light pass counted
+}
+
 TEST(Radiosity, FilmShowsTheCurrentSolutionAndRecordsResiduals) {
   const Scene scene = small_cornell_box();
   const AlgorithmEntry& entry = find_algorithm("radiosity");
