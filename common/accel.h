@@ -94,6 +94,12 @@ class SceneView {
   Ray spawn_ray_to(const SurfaceHit& hit, const vec3& target) const;
   Ray spawn_ray_to(const SurfaceHit& hit, const vec3& target, const vec3& target_normal,
                    const vec3& target_error) const;
+  // The same three, writing the ray into `out` (a slot of the next stream call's buffer)
+  // instead of returning it.
+  void spawn_ray(const SurfaceHit& hit, const vec3& direction, Ray& out) const;
+  void spawn_ray_to(const SurfaceHit& hit, const vec3& target, Ray& out) const;
+  void spawn_ray_to(const SurfaceHit& hit, const vec3& target, const vec3& target_normal,
+                    const vec3& target_error, Ray& out) const;
 
   const std::vector<Emitter>& emitters() const { return emitters_; }
   // Centre and radius of a sphere bounding all geometry (directional lights, photon
@@ -132,25 +138,45 @@ class SceneView {
 };
 
 // The ray-spawn routines, inline: every path vertex calls them.
+inline void SceneView::spawn_ray(const SurfaceHit& hit, const vec3& direction, Ray& out) const {
+  out.origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal, direction);
+  out.direction = direction;
+  out.t_min = 0.0f;
+  out.t_max = kInfinity;
+}
+
+inline void SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target, Ray& out) const {
+  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
+                                        target - hit.position);
+  ray_between(origin, target, out);
+}
+
+inline void SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target,
+                                    const vec3& target_normal, const vec3& target_error,
+                                    Ray& out) const {
+  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
+                                        target - hit.position);
+  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, origin - target);
+  ray_between(origin, pulled, out);
+}
+
 inline Ray SceneView::spawn_ray(const SurfaceHit& hit, const vec3& direction) const {
   Ray ray;
-  ray.origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal, direction);
-  ray.direction = direction;
+  spawn_ray(hit, direction, ray);
   return ray;
 }
 
 inline Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target) const {
-  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
-                                        target - hit.position);
-  return ray_between(origin, target);
+  Ray ray;
+  spawn_ray_to(hit, target, ray);
+  return ray;
 }
 
 inline Ray SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target,
                                    const vec3& target_normal, const vec3& target_error) const {
-  const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
-                                        target - hit.position);
-  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, origin - target);
-  return ray_between(origin, pulled);
+  Ray ray;
+  spawn_ray_to(hit, target, target_normal, target_error, ray);
+  return ray;
 }
 
 }  // namespace gibench

@@ -72,13 +72,18 @@ inline vec3 offset_ray_origin(const vec3& p, const vec3& error, const vec3& n,
 inline constexpr float kShadowRayShortening = 1e-4f;
 
 // The segment from `origin` towards `target`, stopping just short of it.
-inline Ray ray_between(const vec3& origin, const vec3& target) {
-  Ray ray;
-  ray.origin = origin;
+inline void ray_between(const vec3& origin, const vec3& target, Ray& out) {
+  out.origin = origin;
   const vec3 d = target - origin;
   const float distance = glm::length(d);
-  ray.direction = d * (1.0f / distance);
-  ray.t_max = distance * (1.0f - kShadowRayShortening);
+  out.direction = d * (1.0f / distance);
+  out.t_min = 0.0f;
+  out.t_max = distance * (1.0f - kShadowRayShortening);
+}
+
+inline Ray ray_between(const vec3& origin, const vec3& target) {
+  Ray ray;
+  ray_between(origin, target, ray);
   return ray;
 }
 

@@ -63,17 +63,18 @@ void PathTracer::prepare(const SceneView& view, const Settings& settings, uint64
   totals_ = {};
 }
 
-bool PathTracer::trace(const PathState& path, SurfaceHit& hit, PathCounters& counters) const {
+bool PathTracer::trace(const PathState& path, const Ray& ray, SurfaceHit& hit,
+                       PathCounters& counters) const {
   const bool camera_ray = path.bounces == 0;
   if (camera_ray) {
     ++counters.camera_rays;
   } else {
     ++counters.extension_rays;
   }
-  return view_->intersect(path.ray, hit, camera_ray);
+  return view_->intersect(ray, hit, camera_ray);
 }
 
-bool PathTracer::add_emission(PathState& path, const SurfaceHit* hit,
+bool PathTracer::add_emission(PathState& path, const vec3& wo, const SurfaceHit* hit,
                               PathCounters& counters) const {
   const SceneView& view = *view_;
   if (!hit) {
@@ -84,7 +85,7 @@ bool PathTracer::add_emission(PathState& path, const SurfaceHit* hit,
   // Emission reached by the BSDF sample (or seen directly), MIS-weighted against the light
   // sample that could have produced the same path.
   if (hit->emitter >= 0) {
-    const Color emitted = hit->emitted_radiance(-path.ray.direction, view.emitters());
+    const Color emitted = hit->emitted_radiance(wo, view.emitters());
     if (!is_black(emitted)) {
       float weight = 1.0f;
       if (!path.previous_specular) {
@@ -102,45 +103,42 @@ bool PathTracer::add_emission(PathState& path, const SurfaceHit* hit,
   return true;
 }
 
-void PathTracer::sample_light(PathState& path, const SurfaceHit& hit,
-                              PathCounters& counters) const {
-  // Next-event estimation at non-specular vertices; the shadow ray is answered by
-  // resolve_shadow, before the path's next vertex adds anything.
-  if (is_specular(*hit.material) || lights_->empty()) return;
+bool PathTracer::sample_light(PathState& path, const vec3& wo, const SurfaceHit& hit,
+                              Ray& shadow_ray, PathCounters& counters) const {
+  // Next-event estimation at non-specular vertices; the shadow ray is answered before the
+  // path's next vertex adds anything.
+  if (is_specular(*hit.material) || lights_->empty()) return false;
   Sampler& sampler = path.sampler;
   const float u_select = sampler.next_1d();
   const vec2 u_light = sampler.next_2d();
   LightSample light;
-  if (!lights_->sample(hit.position, u_select, u_light, light)) return;
-  const vec3 wo = -path.ray.direction;
+  if (!lights_->sample(hit.position, u_select, u_light, light)) return false;
   const Color f = bsdf_evaluate(hit, wo, light.wi);
-  if (is_black(f)) return;
+  if (is_black(f)) return false;
   const SceneView& view = *view_;
-  path.shadow_ray = light.at_infinity ? view.spawn_ray(hit, light.wi)
-                    : light.is_delta
-                        ? view.spawn_ray_to(hit, light.point)
-                        : view.spawn_ray_to(hit, light.point, light.normal, light.point_error);
+  if (light.at_infinity) {
+    view.spawn_ray(hit, light.wi, shadow_ray);
+  } else if (light.is_delta) {
+    view.spawn_ray_to(hit, light.point, shadow_ray);
+  } else {
+    view.spawn_ray_to(hit, light.point, light.normal, light.point_error, shadow_ray);
+  }
   ++counters.shadow_rays;
   const float cos_theta = std::fabs(glm::dot(light.wi, hit.shading_normal));
   const float weight =
       light.is_delta ? 1.0f : power_heuristic(light.pdf, bsdf_pdf(hit, wo, light.wi));
   path.shadow_contribution =
       path.throughput * f * light.radiance * (cos_theta * weight / light.pdf);
-  path.shadow_pending = true;
+  return true;
 }
 
-void PathTracer::resolve_shadow(PathState& path) const {
-  if (!path.shadow_pending) return;
-  path.shadow_pending = false;
-  if (!view_->occluded(path.shadow_ray)) path.radiance += path.shadow_contribution;
-}
-
-bool PathTracer::scatter(PathState& path, const SurfaceHit& hit, PathCounters& counters) const {
+bool PathTracer::scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
+                         PathCounters& counters) const {
   Sampler& sampler = path.sampler;
   const float u_lobe = sampler.next_1d();
   const vec2 u_direction = sampler.next_2d();
   BsdfSample scattered;
-  if (!bsdf_sample(hit, -path.ray.direction, u_lobe, u_direction, scattered)) {
+  if (!bsdf_sample(hit, wo, u_lobe, u_direction, scattered)) {
     ++counters.ended_absorbed;
     return false;
   }
@@ -161,22 +159,24 @@ bool PathTracer::scatter(PathState& path, const SurfaceHit& hit, PathCounters& c
     }
     throughput /= q;
   }
-  path.ray = view_->spawn_ray(hit, scattered.wi);
+  view_->spawn_ray(hit, scattered.wi, next_ray);
   ++path.bounces;
   return true;
 }
 
 Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) const {
-  PathState path(sampler, ray);
+  PathState path(sampler);
   SurfaceHit hit;
+  Ray shadow_ray;
   for (;;) {
-    const bool found = trace(path, hit, counters);
-    if (!add_emission(path, found ? &hit : nullptr, counters)) break;
-    sample_light(path, hit, counters);
+    const bool found = trace(path, ray, hit, counters);
+    const vec3 wo = -ray.direction;
+    if (!add_emission(path, wo, found ? &hit : nullptr, counters)) break;
+    const bool shadow_pending = sample_light(path, wo, hit, shadow_ray, counters);
     // scatter changes the throughput, but the light sample's contribution already holds this
     // vertex's; it adds nothing to the radiance, so the sum's order is unchanged.
-    const bool going_on = scatter(path, hit, counters);
-    resolve_shadow(path);
+    const bool going_on = scatter(path, wo, hit, ray, counters);
+    if (shadow_pending && !view_->occluded(shadow_ray)) path.radiance += path.shadow_contribution;
     if (!going_on) break;
   }
   sampler = path.sampler;
@@ -186,68 +186,67 @@ Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) co
 void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const {
   const SceneView& view = *view_;
   std::vector<uint32_t>& active = batch.active;
-  active.resize(batch.paths.size());
-  for (uint32_t i = 0; i < active.size(); ++i) active[i] = i;
+  const size_t count = batch.paths.size();
+  active.resize(count);
+  for (uint32_t i = 0; i < count; ++i) active[i] = i;
+  // Sized once: a step never has more rays than the batch has paths.
+  batch.hits.resize(count);
+  batch.found.resize(count);
+  batch.shadow_rays.resize(count);
+  batch.shadow_paths.resize(count);
+  batch.blocked.resize(count);
+  batch.ended.clear();
   bool camera_rays = true;
-  while (!active.empty()) {
+  size_t n = count;
+  while (n > 0) {
     // Intersect: one stream call for every path in flight. The first call holds the tile's
     // camera rays, which travel together, and is marked coherent so Embree traces them as
     // packets.
-    const size_t n = active.size();
-    batch.rays.resize(n);
-    batch.hits.resize(n);
-    batch.going_on.resize(n);
-    for (size_t k = 0; k < n; ++k) batch.rays[k] = batch.paths[active[k]].ray;
     if (camera_rays) {
       counters.camera_rays += n;
     } else {
       counters.extension_rays += n;
     }
     view.intersect_stream(batch.rays.data(), n, camera_rays, batch.ray_scratch, batch.hits.data(),
-                          batch.going_on.data());
+                          batch.found.data());
     camera_rays = false;
 
     // Shade: emission, the light sample (its contribution computed now, with the throughput
-    // of this vertex, and added once its shadow ray is answered) and the BSDF sample.
-    batch.shadow_rays.clear();
-    batch.shadow_paths.clear();
+    // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
+    // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
+    // already read.
+    size_t shadows = 0, still_active = 0;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
       PathState& path = batch.paths[i];
-      const SurfaceHit* hit = batch.going_on[k] ? &batch.hits[k] : nullptr;
-      bool going_on = add_emission(path, hit, counters);
+      const SurfaceHit* hit = batch.found[k] ? &batch.hits[k] : nullptr;
+      const vec3 wo = -batch.rays[k].direction;
+      bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
-        sample_light(path, *hit, counters);
-        going_on = scatter(path, *hit, counters);
+        if (sample_light(path, wo, *hit, batch.shadow_rays[shadows], counters))
+          batch.shadow_paths[shadows++] = i;
+        going_on = scatter(path, wo, *hit, batch.rays[still_active], counters);
       }
-      batch.going_on[k] = going_on;
-      if (path.shadow_pending) {
-        path.shadow_pending = false;
-        batch.shadow_rays.push_back(path.shadow_ray);
-        batch.shadow_paths.push_back(i);
+      if (going_on) {
+        active[still_active++] = i;
+      } else {
+        batch.ended.push_back(i);
       }
     }
 
     // Shadow test: one stream call for every light sample of this step.
-    const size_t m = batch.shadow_rays.size();
-    batch.blocked.resize(m);
-    view.occluded_stream(batch.shadow_rays.data(), m, batch.shadow_scratch, batch.blocked.data());
-    for (size_t j = 0; j < m; ++j) {
+    view.occluded_stream(batch.shadow_rays.data(), shadows, batch.shadow_scratch,
+                         batch.blocked.data());
+    for (size_t j = 0; j < shadows; ++j) {
       PathState& path = batch.paths[batch.shadow_paths[j]];
       if (!batch.blocked[j]) path.radiance += path.shadow_contribution;
     }
 
     // Paths that ended go to the film, the rest stay in flight.
-    size_t still_active = 0;
-    for (size_t k = 0; k < n; ++k) {
-      const uint32_t i = active[k];
-      if (batch.going_on[k]) {
-        active[still_active++] = i;
-      } else {
-        film.add_sample(batch.pixels[i].first, batch.pixels[i].second, batch.paths[i].radiance);
-      }
-    }
-    active.resize(still_active);
+    for (const uint32_t i : batch.ended)
+      film.add_sample(batch.pixels[i].first, batch.pixels[i].second, batch.paths[i].radiance);
+    batch.ended.clear();
+    n = still_active;
   }
 }
 
@@ -264,14 +263,15 @@ void PathTracer::advance(Film& film, int passes) {
     for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
       batch.paths.clear();
       batch.pixels.clear();
+      batch.rays.clear();
       for (int y = tile.y0; y < tile.y1; ++y) {
         for (int x = tile.x0; x < tile.x1; ++x) {
           const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
           Sampler sampler(seed_, pixel, s);
           const vec2 jitter = sampler.next_2d();
-          const Ray ray = camera.generate_ray(static_cast<float>(x) + jitter.x,
-                                              static_cast<float>(y) + jitter.y);
-          batch.paths.emplace_back(sampler, ray);
+          batch.rays.push_back(camera.generate_ray(static_cast<float>(x) + jitter.x,
+                                                   static_cast<float>(y) + jitter.y));
+          batch.paths.emplace_back(sampler);
           batch.pixels.emplace_back(x, y);
         }
       }

@@ -58,12 +58,13 @@ class PathTracer final : public Algorithm {
   Color radiance(Ray ray, Sampler& sampler, PathCounters& counters) const;
 
  private:
-  // One camera path in flight: its next ray, what it has gathered, and what the next vertex's
-  // MIS weight needs to know about the previous one.
+  // One camera path in flight: what it has gathered, and what the next vertex's MIS weight
+  // needs to know about the previous one. Its next ray lives beside it (in `radiance`, a
+  // local; in a batch, the step's ray array), so the steps write each new ray where the next
+  // Embree call reads it.
   struct PathState {
-    PathState(const Sampler& s, const Ray& r) : sampler(s), ray(r) {}
+    explicit PathState(const Sampler& s) : sampler(s) {}
     Sampler sampler;
-    Ray ray;
     Color radiance{0.0f};
     Color throughput{1.0f};
     vec3 previous_position{0.0f};
@@ -72,8 +73,6 @@ class PathTracer final : public Algorithm {
     int64_t bounces = 0;
     // The current vertex's light sample, waiting for its shadow ray: added to `radiance`
     // when the ray is not blocked.
-    bool shadow_pending = false;
-    Ray shadow_ray;
     Color shadow_contribution{0.0f};
   };
   // One tile's paths for one sample index, and the buffers of the stream calls that advance
@@ -82,11 +81,14 @@ class PathTracer final : public Algorithm {
     std::vector<PathState> paths;
     std::vector<std::pair<int, int>> pixels;  // film pixel of paths[i]
     std::vector<uint32_t> active;             // indices into paths of those still in flight
-    // Per active slot k (path active[k]) during one step:
+    // Per active slot k (path active[k]) during one step: its ray, then its hit. The shading
+    // loop compacts `active` and `rays` in place, writing each surviving path's next ray to
+    // its slot in the next step.
     std::vector<Ray> rays;
     std::vector<SurfaceHit> hits;
-    std::vector<uint8_t> going_on;  // hits[k] holds a hit; then: the path has not ended
+    std::vector<uint8_t> found;  // hits[k] holds a hit
     std::vector<RTCRayHit> ray_scratch;
+    std::vector<uint32_t> ended;  // paths that ended this step, added to the film after it
     // The step's shadow rays and the paths they belong to:
     std::vector<Ray> shadow_rays;
     std::vector<uint32_t> shadow_paths;
@@ -94,17 +96,20 @@ class PathTracer final : public Algorithm {
     std::vector<RTCRay> shadow_scratch;
   };
 
-  // The steps of one path vertex, in order. `trace` casts the path's ray. `add_emission`
-  // takes its hit (nullptr: the ray escaped), adds what the hit emits, MIS-weighted, and
-  // says whether the path goes on. `sample_light` draws the light sample and leaves its
-  // shadow ray pending with its contribution. `scatter` draws the BSDF sample, applies
-  // Russian roulette, spawns the next ray and says whether the path goes on.
-  // `resolve_shadow` answers the pending shadow ray.
-  bool trace(const PathState& path, SurfaceHit& hit, PathCounters& counters) const;
-  bool add_emission(PathState& path, const SurfaceHit* hit, PathCounters& counters) const;
-  void sample_light(PathState& path, const SurfaceHit& hit, PathCounters& counters) const;
-  void resolve_shadow(PathState& path) const;
-  bool scatter(PathState& path, const SurfaceHit& hit, PathCounters& counters) const;
+  // The steps of one path vertex, in order; `wo` is the unit direction back along the ray
+  // that reached the vertex. `trace` casts the path's ray. `add_emission` takes its hit
+  // (nullptr: the ray escaped), adds what the hit emits, MIS-weighted, and says whether the
+  // path goes on. `sample_light` draws the light sample: when it returns true, it has
+  // written the shadow ray and left the sample's contribution in the path, to be added if
+  // the ray is not blocked. `scatter` draws the BSDF sample, applies Russian roulette,
+  // writes the next ray and says whether the path goes on.
+  bool trace(const PathState& path, const Ray& ray, SurfaceHit& hit, PathCounters& counters) const;
+  bool add_emission(PathState& path, const vec3& wo, const SurfaceHit* hit,
+                    PathCounters& counters) const;
+  bool sample_light(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& shadow_ray,
+                    PathCounters& counters) const;
+  bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
+               PathCounters& counters) const;
   // Runs every path of the batch to its end and adds each to its pixel.
   void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
 
