@@ -10,7 +10,15 @@ namespace gibench::radiosity {
 namespace {
 
 constexpr uint64_t kLinkStream = 0x4c4b;  // point pairs of a link's form factor
-constexpr size_t kLinksPerTask = 256;     // fixed blocks: the link order is thread-independent
+// Refinement runs in blocks of consecutive links, each block's links refined into its own
+// list and the lists joined in block order: the refined list (and every form-factor sample,
+// keyed by its node pair) is then the same for any thread count and any block size.
+// Refining one link costs anything from nothing (kept) to thousands of form factors (split
+// many levels deep), so the blocks are small enough for at least kRefineTasks of them where
+// there are that many links: with fixed 256-link blocks, the second iteration on cornell-box
+// (1,841 links refined to 24,379) had 8 blocks of very unequal cost.
+constexpr size_t kLinksPerTask = 256;
+constexpr size_t kRefineTasks = 512;
 
 double channel_sum(const Color& c) {
   return static_cast<double>(c.r) + static_cast<double>(c.g) + static_cast<double>(c.b);
@@ -169,17 +177,17 @@ std::vector<Color> HierarchicalSolver::pull_up(const std::vector<Color>& leaf_va
 }
 
 void HierarchicalSolver::iterate() {
-  // Refine with the current radiosity, in fixed blocks of links so the new link list (and
-  // every form-factor sample, keyed by its node pair) is the same for any thread count.
-  const size_t blocks = (links_.size() + kLinksPerTask - 1) / kLinksPerTask;
+  // Refine with the current radiosity (see kRefineTasks for the blocks).
+  const size_t per_task = std::clamp<size_t>(links_.size() / kRefineTasks, 1, kLinksPerTask);
+  const size_t blocks = (links_.size() + per_task - 1) / per_task;
   std::vector<std::vector<Link>> refined(blocks);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, blocks, 1),
                     [&](const tbb::blocked_range<size_t>& r) {
                       FlushDenormalsGuard guard;
                       TaskCounts counts;
                       for (size_t b = r.begin(); b != r.end(); ++b) {
-                        const size_t end = std::min(links_.size(), (b + 1) * kLinksPerTask);
-                        for (size_t l = b * kLinksPerTask; l < end; ++l)
+                        const size_t end = std::min(links_.size(), (b + 1) * per_task);
+                        for (size_t l = b * per_task; l < end; ++l)
                           refine(links_[l], refined[b], counts);
                       }
                       add_counts(counts);

@@ -72,6 +72,7 @@ class ProgressiveSolver final : public RadiositySolver {
   // direct light at its receivers, reflected light makes indirect light.
   std::vector<Color> unshot_emitted_, unshot_reflected_;
   std::vector<int32_t> ray_targets_;  // receiving patch per ray of one shot (reused)
+  std::vector<uint32_t> hit_counts_;  // rays of one shot received per patch (reused, zeroed)
   double initial_residual_ = 0.0;
   double residual_ = 0.0;  // kept up to date by every shot
   uint64_t shots_ = 0;

@@ -76,7 +76,8 @@ class Radiosity final : public Algorithm {
   double convergence_threshold_ = 1e-3;
 
   std::vector<Color> display_values_;  // per patch, or per vertex when interpolating
-  std::vector<SampleRecord> records_;  // [pixel][sample] while the solution changes
+  // While the solution changes: records_[sample][pixel], every kept sample of every pixel.
+  std::vector<std::unique_ptr<SampleRecord[]>> records_;
   bool keeping_records_ = true;
   uint64_t passes_done_ = 0;
   std::vector<double> residual_history_;  // relative residual after each pass
