@@ -1,6 +1,6 @@
 #include "algorithms/path/path_tracer.h"
 
-#include <mutex>
+#include <tbb/enumerable_thread_specific.h>
 
 #include "common/bsdf.h"
 #include "common/tile_renderer.h"
@@ -254,10 +254,13 @@ void PathTracer::advance(Film& film, int passes) {
   const Camera& camera = *camera_;
   const uint64_t first = passes_done_;
   const uint64_t width = static_cast<uint64_t>(film.width());
-  std::mutex totals_mutex;
+  // One batch and one set of counters per worker thread, reused for each of its tiles: the
+  // batch's buffers are sized by the first tile, so no later tile allocates.
+  tbb::enumerable_thread_specific<PathBatch> batches;
+  tbb::enumerable_thread_specific<PathCounters> counters;
   for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-    PathCounters counters;
-    PathBatch batch;
+    PathBatch& batch = batches.local();
+    PathCounters& tile_counters = counters.local();
     // Sample indices in order, so every pixel receives its samples in the same order as
     // when each pixel's samples were traced one after another.
     for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
@@ -275,11 +278,10 @@ void PathTracer::advance(Film& film, int passes) {
           batch.pixels.emplace_back(x, y);
         }
       }
-      trace_batch(batch, film, counters);
+      trace_batch(batch, film, tile_counters);
     }
-    std::lock_guard lock(totals_mutex);
-    totals_.add(counters);
   });
+  for (const PathCounters& c : counters) totals_.add(c);
   passes_done_ += static_cast<uint64_t>(passes);
 }
 
