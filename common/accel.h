@@ -154,9 +154,11 @@ inline void SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target, R
 inline void SceneView::spawn_ray_to(const SurfaceHit& hit, const vec3& target,
                                     const vec3& target_normal, const vec3& target_error,
                                     Ray& out) const {
+  // Each end is offset towards the other end's computed point, so the two offsets do not
+  // wait on each other.
   const vec3 origin = offset_ray_origin(hit.position, hit.position_error, hit.geometric_normal,
                                         target - hit.position);
-  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, origin - target);
+  const vec3 pulled = offset_ray_origin(target, target_error, target_normal, hit.position - target);
   ray_between(origin, pulled, out);
 }
 

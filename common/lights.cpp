@@ -161,14 +161,19 @@ bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample&
   }
   const vec3 d = out.point - from;
   const float distance2 = glm::dot(d, d);
+  // −d·n = |d| cos θ_light, computed beside |d|² rather than from the unit direction after
+  // the square root, so that the square root and the division below are the only links in
+  // the chain from the point to the density.
+  const float d_cos_light = -glm::dot(d, out.normal);
   if (!(distance2 > 0.0f)) return false;
-  out.wi = d * (1.0f / std::sqrt(distance2));
-  const float cos_light = glm::dot(-out.wi, out.normal);
-  if (!e.two_sided && cos_light <= 0.0f) return false;
-  if (cos_light == 0.0f) return false;
+  if (!e.two_sided && d_cos_light <= 0.0f) return false;
+  if (d_cos_light == 0.0f) return false;
+  const float distance = std::sqrt(distance2);
+  out.wi = d * (1.0f / distance);
   out.radiance = e.radiance;
-  // Area density 1/A converted to solid angle (pbrt-v4 eq. 4.13).
-  out.pdf = select * distance2 / (e.area * std::fabs(cos_light));
+  // Area density 1/A converted to solid angle (pbrt-v4 eq. 4.13):
+  // dist² / (A |cos θ_light|) = dist³ / (A |−d·n|).
+  out.pdf = select * distance2 * distance / (e.area * std::fabs(d_cos_light));
   return std::isfinite(out.pdf) && out.pdf > 0.0f;
 }
 

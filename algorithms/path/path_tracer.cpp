@@ -125,10 +125,14 @@ bool PathTracer::sample_light(PathState& path, const vec3& wo, const SurfaceHit&
   }
   ++counters.shadow_rays;
   const float cos_theta = std::fabs(glm::dot(light.wi, hit.shading_normal));
-  const float weight =
-      light.is_delta ? 1.0f : power_heuristic(light.pdf, bsdf_pdf(hit, wo, light.wi));
-  path.shadow_contribution =
-      path.throughput * f * light.radiance * (cos_theta * weight / light.pdf);
+  // The estimate f L cosθ w / p_light with the power heuristic's w = p_light² / (p_light² +
+  // p_bsdf²) folded in: cosθ p_light / (p_light² + p_bsdf²), one division instead of two.
+  float scale = cos_theta / light.pdf;
+  if (!light.is_delta) {
+    const float pdf_bsdf = bsdf_pdf(hit, wo, light.wi);
+    scale = cos_theta * light.pdf / (light.pdf * light.pdf + pdf_bsdf * pdf_bsdf);
+  }
+  path.shadow_contribution = path.throughput * f * light.radiance * scale;
   return true;
 }
 
