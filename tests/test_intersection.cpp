@@ -275,6 +275,42 @@ TEST(Occlusion, ShadowRaysSeeBlockersButNotTheirEnds) {
       floor_hit, blocker_hit.position, blocker_hit.geometric_normal, blocker_hit.position_error)));
 }
 
+// The path tracer spawns rays into reused buffer slots. Each writing variant must set every
+// field, as the returning variant does on a fresh Ray: a slot that kept an earlier shadow
+// ray's t_max would cut the next ray short.
+TEST(Occlusion, SpawningIntoAUsedRayOverwritesEveryField) {
+  Scene scene = empty_scene();
+  scene.shapes.push_back(
+      make_quad(vec3(-2, 0, -2), vec3(-2, 0, 2), vec3(2, 0, 2), vec3(2, 0, -2), 0));
+  const SceneView view(scene);
+  SurfaceHit hit;
+  ASSERT_TRUE(view.intersect(make_ray(vec3(0.25f, 1.0f, 0.5f), vec3(0, -1, 0)), hit));
+  const auto used = [] {
+    Ray ray;
+    ray.origin = vec3(9.0f);
+    ray.direction = vec3(1.0f, 0.0f, 0.0f);
+    ray.t_min = 5.0f;
+    ray.t_max = 1.0f;
+    return ray;
+  };
+  const auto expect_same = [](const Ray& got, const Ray& want, const char* variant) {
+    EXPECT_EQ(got.origin, want.origin) << variant;
+    EXPECT_EQ(got.direction, want.direction) << variant;
+    EXPECT_EQ(got.t_min, want.t_min) << variant;
+    EXPECT_EQ(got.t_max, want.t_max) << variant;
+  };
+  const vec3 up = glm::normalize(vec3(0.1f, 1.0f, 0.2f)), target(-1.0f, 2.0f, 0.1f);
+  Ray ray = used();
+  view.spawn_ray(hit, up, ray);
+  expect_same(ray, view.spawn_ray(hit, up), "direction");
+  ray = used();
+  view.spawn_ray_to(hit, target, ray);
+  expect_same(ray, view.spawn_ray_to(hit, target), "point");
+  ray = used();
+  view.spawn_ray_to(hit, target, vec3(0, -1, 0), vec3(1e-6f), ray);
+  expect_same(ray, view.spawn_ray_to(hit, target, vec3(0, -1, 0), vec3(1e-6f)), "surface point");
+}
+
 // The stream queries (rtcIntersect1M / rtcOccluded1M) answer exactly as the single-ray ones.
 // A coherent stream is traced as packets, in which Embree hands the analytic shapes' callbacks
 // several rays at once: a callback that handled one lane only made whole packets miss the

@@ -14,9 +14,10 @@ constexpr uint64_t kLinkStream = 0x4c4b;  // point pairs of a link's form factor
 // list and the lists joined in block order: the refined list (and every form-factor sample,
 // keyed by its node pair) is then the same for any thread count and any block size.
 // Refining one link costs anything from nothing (kept) to thousands of form factors (split
-// many levels deep), so the blocks are small enough for at least kRefineTasks of them where
-// there are that many links: with fixed 256-link blocks, the second iteration on cornell-box
-// (1,841 links refined to 24,379) had 8 blocks of very unequal cost.
+// many levels deep), so a block holds at most kLinksPerTask links and is small enough for
+// at least kRefineTasks blocks where there are that many links: with fixed 256-link blocks,
+// the second iteration on cornell-box (1,841 links refined to 24,379) had 8 blocks of very
+// unequal cost.
 constexpr size_t kLinksPerTask = 256;
 constexpr size_t kRefineTasks = 512;
 
