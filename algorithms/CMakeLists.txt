@@ -1,6 +1,7 @@
 # gibench_algorithms: every light-transport algorithm plus the registry table that names them.
 add_library(gibench_algorithms STATIC
   registry.cpp
+  path/diffuse_vertices_x4.cpp
   path/path_tracer.cpp
   radiosity/form_factors.cpp
   radiosity/hierarchical_solver.cpp

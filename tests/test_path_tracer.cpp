@@ -252,18 +252,35 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
   EXPECT_EQ(stats["paths_ended"]["max_bounces"], paths);
 }
 
-// advance() moves a tile's paths together, one vertex per step, through Embree stream calls;
-// radiance() traces one path alone with single-ray queries. Both run the same steps, so every
-// pixel's sums must agree bit for bit, in a scene with mirror and glass spheres (user geometry
-// traced in packets) whose 40×24 film has partial tiles.
-TEST(PathTracer, TileWavefrontEqualsTracingEachPathAlone) {
-  Scene scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/cornell-spheres.json");
+// advance() moves a tile's paths together, one vertex per step, through Embree stream calls,
+// and shades diffuse vertices lit by emitting triangles four at a time in SSE lanes
+// (diffuse_vertices_x4.cpp); radiance() traces one path alone with single-ray queries and
+// the scalar steps. Both compute the same thing in the same order, so every pixel's sums must
+// agree bit for bit. The cases cover the four-lane kernel's branches: mirror and glass
+// spheres (user geometry traced in packets, paths that skip the kernel), a point light beside
+// an emitting quad (lanes mixed with scalar light samples) with instances, two-sided
+// emitters, no Russian roulette, and a bounce limit; each 40×24 film has partial tiles.
+struct WavefrontCase {
+  const char* name;
+  const char* scene;
+  std::map<std::string, std::string> overrides;
+  bool two_sided_emitters = false;
+};
+void PrintTo(const WavefrontCase& c, std::ostream* os) {
+  *os << c.name;
+}
+class TileWavefront : public ::testing::TestWithParam<WavefrontCase> {};
+
+TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
+  const WavefrontCase& c = GetParam();
+  Scene scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/" + c.scene);
   scene.camera.width = 40;
   scene.camera.height = 24;
+  for (Shape& shape : scene.shapes) shape.two_sided_emission |= c.two_sided_emitters;
   const SceneView view(scene);
   PathTracer tracer;
   const uint64_t seed = 5;
-  tracer.prepare(view, Settings::resolve(PathTracer::info().settings, {}, "path"), seed);
+  tracer.prepare(view, Settings::resolve(PathTracer::info().settings, c.overrides, "path"), seed);
   Film batched(40, 24);
   tracer.advance(batched, 3);
 
@@ -283,9 +300,9 @@ TEST(PathTracer, TileWavefrontEqualsTracingEachPathAlone) {
   }
   for (int y = 0; y < 24; ++y) {
     for (int x = 0; x < 40; ++x) {
-      for (int c = 0; c < 3; ++c) {
-        ASSERT_EQ(batched.pixel(x, y).sum[c], alone.pixel(x, y).sum[c]) << x << "," << y;
-        ASSERT_EQ(batched.pixel(x, y).sum_of_squares[c], alone.pixel(x, y).sum_of_squares[c]);
+      for (int ch = 0; ch < 3; ++ch) {
+        ASSERT_EQ(batched.pixel(x, y).sum[ch], alone.pixel(x, y).sum[ch]) << x << "," << y;
+        ASSERT_EQ(batched.pixel(x, y).sum_of_squares[ch], alone.pixel(x, y).sum_of_squares[ch]);
       }
     }
   }
@@ -293,7 +310,22 @@ TEST(PathTracer, TileWavefrontEqualsTracingEachPathAlone) {
   EXPECT_EQ(stats["camera_rays"].get<uint64_t>(), counters.camera_rays);
   EXPECT_EQ(stats["extension_rays"].get<uint64_t>(), counters.extension_rays);
   EXPECT_EQ(stats["shadow_rays"].get<uint64_t>(), counters.shadow_rays);
+  EXPECT_EQ(stats["paths_ended"]["escaped"].get<uint64_t>(), counters.ended_escaped);
+  EXPECT_EQ(stats["paths_ended"]["max_bounces"].get<uint64_t>(), counters.ended_max_bounces);
+  EXPECT_EQ(stats["paths_ended"]["russian_roulette"].get<uint64_t>(), counters.ended_roulette);
+  EXPECT_EQ(stats["paths_ended"]["absorbed"].get<uint64_t>(), counters.ended_absorbed);
 }
+
+INSTANTIATE_TEST_SUITE_P(
+    PathTracer, TileWavefront,
+    ::testing::Values(WavefrontCase{"CornellSpheres", "cornell-spheres.json", {}},
+                      WavefrontCase{"TorusInstancesPointAndQuadLights", "torus-instances.json", {}},
+                      WavefrontCase{"TwoSidedEmittersNoRoulette",
+                                    "cornell-box.json",
+                                    {{"russian_roulette", "false"}},
+                                    true},
+                      WavefrontCase{"BounceLimitTwo", "cornell-box.json", {{"max_bounces", "2"}}}),
+    [](const ::testing::TestParamInfo<WavefrontCase>& param) { return param.param.name; });
 
 }  // namespace
 }  // namespace gibench

@@ -187,6 +187,29 @@ Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) co
   return path.radiance;
 }
 
+bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
+                                   DiffuseLane& lane) const {
+  if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return false;
+  // The draws of sample_light (u_select, u_light) and scatter (u_lobe, u_direction, then the
+  // roulette's), on a copy until the light is known to be a triangle.
+  Sampler sampler = path.sampler;
+  const size_t light = lights_->pick(sampler.next_1d());
+  lane.light = lights_->triangle_emitter(light);
+  if (!lane.light) return false;
+  lane.light_probability = lights_->probability(light);
+  lane.u_light = sampler.next_2d();
+  sampler.next_1d();  // u_lobe: a diffuse surface has one lobe
+  lane.u_direction = sampler.next_2d();
+  // scatter draws this only when the BSDF sample succeeds; when it fails the path ends, and
+  // its sampler with it.
+  lane.roulette = russian_roulette_ && path.bounces + 1 >= rr_start_bounce_;
+  if (lane.roulette) lane.u_roulette = sampler.next_1d();
+  path.sampler = sampler;
+  lane.hit = &hit;
+  lane.wo = wo;
+  return true;
+}
+
 void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const {
   const SceneView& view = *view_;
   std::vector<uint32_t>& active = batch.active;
@@ -219,7 +242,9 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
     // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
     // already read.
-    size_t shadows = 0, still_active = 0;
+    // Diffuse vertices lit by emitting triangles wait in lanes and are shaded four at a time
+    // (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its wo.
+    StepOutput out;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
       PathState& path = batch.paths[i];
@@ -227,16 +252,24 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
       const vec3 wo = -batch.rays[k].direction;
       bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
-        if (sample_light(path, wo, *hit, batch.shadow_rays[shadows], counters))
-          batch.shadow_paths[shadows++] = i;
-        going_on = scatter(path, wo, *hit, batch.rays[still_active], counters);
+        DiffuseLane& lane = batch.lanes[batch.waiting];
+        if (take_diffuse_lane(path, *hit, wo, lane)) {
+          lane.path = i;
+          if (++batch.waiting == kLanes) shade_diffuse_x4(batch, out, counters);
+          continue;
+        }
+        if (sample_light(path, wo, *hit, batch.shadow_rays[out.shadows], counters))
+          batch.shadow_paths[out.shadows++] = i;
+        going_on = scatter(path, wo, *hit, batch.rays[out.still_active], counters);
       }
       if (going_on) {
-        active[still_active++] = i;
+        active[out.still_active++] = i;
       } else {
         batch.ended.push_back(i);
       }
     }
+    if (batch.waiting > 0) shade_diffuse_x4(batch, out, counters);
+    const size_t shadows = out.shadows;
 
     // Shadow test: one stream call for every light sample of this step.
     view.occluded_stream(batch.shadow_rays.data(), shadows, batch.shadow_scratch,
@@ -250,7 +283,7 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     for (const uint32_t i : batch.ended)
       film.add_sample(batch.pixels[i].first, batch.pixels[i].second, batch.paths[i].radiance);
     batch.ended.clear();
-    n = still_active;
+    n = out.still_active;
   }
 }
 

@@ -27,6 +27,7 @@
 // exactly: Embree's packet and single-ray kernels may then report different triangles.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <memory>
 #include <optional>
@@ -75,6 +76,21 @@ class PathTracer final : public Algorithm {
     // when the ray is not blocked.
     Color shadow_contribution{0.0f};
   };
+  // A diffuse vertex whose light sample falls on an emitting triangle (the common case),
+  // with its random numbers drawn, waiting to be shaded with three others by
+  // `shade_diffuse_x4`.
+  struct DiffuseLane {
+    uint32_t path = 0;  // index into the batch's paths
+    const SurfaceHit* hit = nullptr;
+    vec3 wo{0.0f};
+    const Emitter* light = nullptr;
+    float light_probability = 0.0f;  // of choosing `light`
+    vec2 u_light{0.0f}, u_direction{0.0f};
+    bool roulette = false;  // Russian roulette applies at this vertex, with u_roulette
+    float u_roulette = 0.0f;
+  };
+  static constexpr size_t kLanes = 4;
+
   // One tile's paths for one sample index, and the buffers of the stream calls that advance
   // them; kept per tile so that no step allocates once the first pass has sized them.
   struct PathBatch {
@@ -94,6 +110,14 @@ class PathTracer final : public Algorithm {
     std::vector<uint32_t> shadow_paths;
     std::vector<uint8_t> blocked;
     std::vector<RTCRay> shadow_scratch;
+    // Diffuse vertices waiting for a full set of lanes.
+    std::array<DiffuseLane, kLanes> lanes;
+    size_t waiting = 0;
+  };
+  // Where the shading loop writes what a vertex produced: the step's shadow rays and next
+  // rays so far.
+  struct StepOutput {
+    size_t shadows = 0, still_active = 0;
   };
 
   // The steps of one path vertex, in order; `wo` is the unit direction back along the ray
@@ -110,6 +134,15 @@ class PathTracer final : public Algorithm {
                     PathCounters& counters) const;
   bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
                PathCounters& counters) const;
+  // When `path` is at a diffuse vertex whose light sample would pick an emitting triangle,
+  // draws the vertex's random numbers (in the order sample_light and scatter draw them) into
+  // `lane` and returns true; otherwise leaves the path untouched for those two steps.
+  bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
+                         DiffuseLane& lane) const;
+  // sample_light and scatter for batch.lanes[0, batch.waiting), four lanes at a time in SSE
+  // registers, with the same arithmetic lane by lane (diffuse_vertices_x4.cpp); writes the
+  // shadow rays and next rays at `out` and empties the lanes.
+  void shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
   // Runs every path of the batch to its end and adds each to its pixel.
   void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
 

@@ -1,0 +1,121 @@
+// Four floats at a time in SSE registers, for kernels that must give, lane by lane, the same
+// bits as the scalar code they stand in for.
+//
+// Every operation here is one IEEE-754 operation per lane, rounded as its scalar twin is
+// (+, −, ×, ÷ and √ are correctly rounded in SSE as in scalar SSE code, and x86-64's baseline
+// has no FMA to contract them). The helpers that mirror a library function copy its exact
+// definition, NaN and signed-zero cases included: `max` is std::max's `a < b ? b : a`, not
+// SSE's maxps, which returns its second operand on ties, so max(+0, −0) would differ.
+// A kernel written with these in the scalar code's order of operations therefore matches it
+// bit for bit, which tests/test_path_tracer.cpp checks for the path tracer.
+#pragma once
+
+#include <immintrin.h>
+
+#include <cstdint>
+
+namespace gibench::simd4 {
+
+using F4 = __m128;                                        // four floats
+typedef int32_t I4 __attribute__((vector_size(16)));      // four lane masks (0 or −1) or ints
+typedef uint32_t Bits4 __attribute__((vector_size(16)));  // four floats' bit patterns
+
+inline F4 splat(float v) {
+  return _mm_set1_ps(v);
+}
+inline Bits4 bits(F4 v) {
+  return reinterpret_cast<Bits4>(v);
+}
+inline F4 from_bits(Bits4 b) {
+  return reinterpret_cast<F4>(b);
+}
+
+// Lane by lane mask ? a : b.
+inline F4 select(I4 mask, F4 a, F4 b) {
+  const Bits4 m = reinterpret_cast<Bits4>(mask);
+  return from_bits((m & bits(a)) | (~m & bits(b)));
+}
+inline I4 select(I4 mask, I4 a, I4 b) {
+  return (mask & a) | (~mask & b);
+}
+
+inline F4 sqrt(F4 v) {
+  return _mm_sqrt_ps(v);
+}
+inline F4 abs(F4 v) {  // std::fabs: clears the sign bit
+  return from_bits(bits(v) & Bits4{0x7fffffffu, 0x7fffffffu, 0x7fffffffu, 0x7fffffffu});
+}
+inline F4 max(F4 a, F4 b) {  // std::max
+  return select(a < b, b, a);
+}
+inline F4 min(F4 a, F4 b) {  // std::min: b < a ? b : a
+  return select(b < a, b, a);
+}
+inline F4 copysign_one(F4 v) {  // std::copysign(1.0f, v)
+  return from_bits((bits(v) & Bits4{0x80000000u, 0x80000000u, 0x80000000u, 0x80000000u}) |
+                   bits(splat(1.0f)));
+}
+inline F4 safe_sqrt(F4 v) {  // math.h's safe_sqrt: √max(0, v)
+  return sqrt(max(splat(0.0f), v));
+}
+inline I4 is_finite(F4 v) {
+  const Bits4 exponent = bits(v) & Bits4{0x7f800000u, 0x7f800000u, 0x7f800000u, 0x7f800000u};
+  return reinterpret_cast<I4>(exponent !=
+                              Bits4{0x7f800000u, 0x7f800000u, 0x7f800000u, 0x7f800000u});
+}
+
+// math.h's next_float_up / next_float_down: the adjacent float above / below, the smallest
+// subnormal for ±0.
+inline F4 next_float_up(F4 v) {
+  const Bits4 b = bits(v);
+  const Bits4 stepped = reinterpret_cast<Bits4>(
+      select(v > splat(0.0f), reinterpret_cast<I4>(b + 1u), reinterpret_cast<I4>(b - 1u)));
+  return select(v == splat(0.0f), splat(0x1p-149f), from_bits(stepped));
+}
+inline F4 next_float_down(F4 v) {
+  const Bits4 b = bits(v);
+  const Bits4 stepped = reinterpret_cast<Bits4>(
+      select(v > splat(0.0f), reinterpret_cast<I4>(b - 1u), reinterpret_cast<I4>(b + 1u)));
+  return select(v == splat(0.0f), splat(-0x1p-149f), from_bits(stepped));
+}
+
+// Three F4s: four 3-vectors, one per lane, with glm's component-wise rounding: a dot product
+// is (x·x' + y·y') + z·z', as glm evaluates it.
+struct V3 {
+  F4 x, y, z;
+};
+inline V3 operator+(const V3& a, const V3& b) {
+  return {a.x + b.x, a.y + b.y, a.z + b.z};
+}
+inline V3 operator-(const V3& a, const V3& b) {
+  return {a.x - b.x, a.y - b.y, a.z - b.z};
+}
+inline V3 operator-(const V3& a) {
+  return {-a.x, -a.y, -a.z};
+}
+inline V3 operator*(const V3& a, const V3& b) {
+  return {a.x * b.x, a.y * b.y, a.z * b.z};
+}
+inline V3 operator*(F4 s, const V3& a) {
+  return {s * a.x, s * a.y, s * a.z};
+}
+inline V3 operator*(const V3& a, F4 s) {
+  return {a.x * s, a.y * s, a.z * s};
+}
+inline V3 operator/(const V3& a, F4 s) {
+  return {a.x / s, a.y / s, a.z / s};
+}
+inline F4 dot(const V3& a, const V3& b) {
+  return a.x * b.x + a.y * b.y + a.z * b.z;
+}
+inline V3 abs(const V3& a) {
+  return {abs(a.x), abs(a.y), abs(a.z)};
+}
+inline V3 select(I4 mask, const V3& a, const V3& b) {
+  return {select(mask, a.x, b.x), select(mask, a.y, b.y), select(mask, a.z, b.z)};
+}
+inline F4 max_component(const V3& v) {  // math.h's max_component
+  return max(v.x, max(v.y, v.z));
+}
+
+}  // namespace gibench::simd4
