@@ -21,10 +21,14 @@
 // shades them, and one stream call answers all their shadow rays (rtcOccluded1M) — the
 // "wavefront" order of Laine, Karras & Aila 2013, "Megakernels Considered Harmful", on the
 // CPU. On cornell-box the camera-ray packets run about 3× and the shadow-ray streams about
-// 1.3–1.6× the single-ray rate (docs/performance.md). A path's arithmetic is the same as
-// tracing it alone (`radiance` runs the same steps with single-ray queries), and so is every
-// sample on the film, bit for bit, except where a ray meets an edge shared by two triangles
-// exactly: Embree's packet and single-ray kernels may then report different triangles.
+// 1.3–1.6× the single-ray rate (docs/performance.md). Within the shading loop, diffuse
+// vertices whose light sample falls on an emitting triangle (nearly all of them in the
+// Cornell scenes) wait in lanes and are shaded four at a time in SSE registers
+// (diffuse_vertices_x4.cpp); the rest take the scalar steps. A path's arithmetic is the same
+// as tracing it alone (`radiance` runs the scalar steps with single-ray queries), and so is
+// every sample on the film, bit for bit, except where a ray meets an edge shared by two
+// triangles exactly: Embree's packet and single-ray kernels may then report different
+// triangles.
 #pragma once
 
 #include <array>
