@@ -20,7 +20,9 @@ gibench_add_test(test_bsdf test_bsdf.cpp)
 gibench_add_test(test_film test_film.cpp)
 gibench_add_test(test_path_tracer test_path_tracer.cpp)
 gibench_add_test(test_light_sampling test_light_sampling.cpp)
-gibench_add_test(test_whitted test_whitted.cpp)
+gibench_add_test(test_whitted_optics test_whitted_optics.cpp)
+gibench_add_test(test_whitted_direct_light test_whitted_direct_light.cpp)
+gibench_add_test(test_whitted_termination test_whitted_termination.cpp)
 
 # The command line, end to end.
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
