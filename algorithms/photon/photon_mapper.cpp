@@ -6,6 +6,7 @@
 #include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/bsdf.h"
+#include "common/camera_samples.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
@@ -148,23 +149,15 @@ Color PhotonMapper::radiance(const Ray& ray, Sampler& sampler, NearestScratch& s
 void PhotonMapper::advance(Film& film, int passes) {
   const Camera& camera = *camera_;
   const uint64_t first = passes_done_;
-  const uint64_t width = static_cast<uint64_t>(film.width());
   std::mutex totals_mutex;
   for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
     Counters counters;
     NearestScratch scratch;
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
-        for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
-          Sampler sampler(seed_, pixel, s, kCameraStream);
-          const vec2 jitter = sampler.next_2d();
-          const Ray ray = camera.generate_ray(static_cast<float>(x) + jitter.x,
-                                              static_cast<float>(y) + jitter.y);
-          film.add_sample(x, y, radiance(ray, sampler, scratch, counters));
-        }
-      }
-    }
+    for_each_camera_sample(tile, film.width(), camera, seed_, kCameraStream, first,
+                           static_cast<uint64_t>(passes),
+                           [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler) {
+                             film.add_sample(x, y, radiance(ray, sampler, scratch, counters));
+                           });
     std::lock_guard lock(totals_mutex);
     totals_.add(counters);
   });

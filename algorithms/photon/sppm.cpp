@@ -8,6 +8,7 @@
 #include "algorithms/photon/photon_map.h"
 #include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
+#include "common/camera_samples.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
@@ -98,22 +99,17 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   // 1. Visible points and their direct light.
   for_each_tile(width, height, [&](const Tile& tile) {
     CameraRayCounters counters;
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const uint64_t pixel = static_cast<uint64_t>(y) * w + static_cast<uint64_t>(x);
-        Sampler sampler(seed_, pixel, pass, kCameraStream);
-        const vec2 jitter = sampler.next_2d();
-        const Ray ray =
-            camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
-        VisiblePoint vp = trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters);
-        Color direct = vp.emitted;
-        if (vp.found)
-          direct +=
-              vp.throughput * direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters);
-        pass_direct[pixel] = direct;
-        visible_[pixel] = vp;
-      }
-    }
+    for_each_camera_sample(
+        tile, width, camera, seed_, kCameraStream, pass, 1,
+        [&](int, int, uint64_t pixel, const Ray& ray, Sampler& sampler) {
+          VisiblePoint vp = trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters);
+          Color direct = vp.emitted;
+          if (vp.found)
+            direct +=
+                vp.throughput * direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters);
+          pass_direct[pixel] = direct;
+          visible_[pixel] = vp;
+        });
     std::lock_guard lock(mutex);
     camera_counters_.add(counters);
   });

@@ -6,12 +6,17 @@
 #include <string>
 
 #include "algorithms/whitted/specular_branches.h"
+#include "common/camera_samples.h"
 #include "common/input_error.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
 
 using whitted::LightSampling;
+
+namespace {
+constexpr uint64_t kCameraStream = 0;  // the Sampler stream (rng.h) of every camera sample
+}  // namespace
 
 AlgorithmInfo WhittedRayTracer::info() {
   AlgorithmInfo info;
@@ -164,26 +169,17 @@ Color WhittedRayTracer::trace(const Ray& camera_ray, Sampler& sampler, RayCounte
 void WhittedRayTracer::advance(Film& film, int passes) {
   const Camera& camera = *camera_;
   const uint64_t first = passes_done_;
-  const uint64_t width = static_cast<uint64_t>(film.width());
   std::mutex totals_mutex;
   for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
     RayCounters counters;
     std::vector<PendingRay> pending;
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
-        for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
-          // One counter-based stream per (seed, pixel, sample): the first two numbers jitter
-          // the camera ray, the rest place random or stratified points on the emitters in the
-          // order the ray tree reaches diffuse surfaces.
-          Sampler sampler(seed_, pixel, s);
-          const vec2 jitter = sampler.next_2d();
-          const Ray ray = camera.generate_ray(static_cast<float>(x) + jitter.x,
-                                              static_cast<float>(y) + jitter.y);
-          film.add_sample(x, y, trace(ray, sampler, counters, pending));
-        }
-      }
-    }
+    // After the camera jitter, each sample's numbers place random or stratified points on
+    // the emitters in the order the ray tree reaches diffuse surfaces.
+    for_each_camera_sample(tile, film.width(), camera, seed_, kCameraStream, first,
+                           static_cast<uint64_t>(passes),
+                           [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler) {
+                             film.add_sample(x, y, trace(ray, sampler, counters, pending));
+                           });
     std::lock_guard lock(totals_mutex);
     totals_.add(counters);
   });
