@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "algorithms/path/path_tracer.h"
+#include "analytic_scenes.h"
 #include "common/camera.h"
 #include "common/scene_loader.h"
 #include "scene_builders.h"
@@ -13,10 +14,14 @@ namespace {
 
 using testing::add_material;
 using testing::critical_z;
+using testing::glass_furnace;
 using testing::make_camera;
 using testing::make_quad;
 using testing::make_sphere;
 using testing::pixel_z_test_pass_fraction;
+using testing::plane_pixel_expectation;
+using testing::PlaneSetup;
+using testing::point_light_over_plane;
 using testing::pooled_mean;
 using testing::render;
 
@@ -100,49 +105,6 @@ TEST(PathTracer, EmissionOnlyFurnaceIsExact) {
     for (int x = 0; x < film.width(); ++x) EXPECT_EQ(film.mean(x, y), dvec3(1.0));
 }
 
-// Point light of intensity I above a diffuse plane of albedo ρ: L = (ρ/π) I cosθ / r².
-struct PlaneSetup {
-  Scene scene;
-  vec3 light;
-  Color intensity;
-  float albedo;
-};
-
-PlaneSetup point_light_over_plane(float intensity_scale) {
-  PlaneSetup s;
-  s.albedo = 0.6f;
-  s.light = vec3(0.3f, 1.2f, 0.4f);
-  s.intensity = Color(2.0f, 3.0f, 4.0f);
-  add_material(s.scene, MaterialKind::Diffuse, Color(s.albedo));
-  const float e = 100.0f;
-  s.scene.shapes.push_back(
-      make_quad(vec3(-e, 0, -e), vec3(-e, 0, e), vec3(e, 0, e), vec3(e, 0, -e), 0));
-  s.scene.point_lights.push_back({s.light, s.intensity * intensity_scale});
-  s.scene.camera = make_camera(vec3(0.0f, 2.0f, -2.5f), vec3(0.0f, -2.0f, 2.5f), 50.0f, 24, 24);
-  return s;
-}
-
-// The pixel's expected value: the closed form averaged over its footprint (the camera
-// jitters uniformly inside the pixel), by a 16×16 midpoint rule.
-dvec3 plane_pixel_expectation(const PlaneSetup& s, const Camera& camera, int x, int y) {
-  dvec3 sum(0.0);
-  constexpr int kSub = 16;
-  for (int j = 0; j < kSub; ++j) {
-    for (int i = 0; i < kSub; ++i) {
-      const Ray ray = camera.generate_ray(static_cast<float>(x) + (i + 0.5f) / kSub,
-                                          static_cast<float>(y) + (j + 0.5f) / kSub);
-      const double t = -static_cast<double>(ray.origin.y) / ray.direction.y;
-      if (!(t > 0.0)) continue;
-      const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
-      const glm::dvec3 to_light = glm::dvec3(s.light) - p;
-      const double r2 = glm::dot(to_light, to_light);
-      const double cos_theta = to_light.y / std::sqrt(r2);
-      sum += (s.albedo / glm::pi<double>()) * glm::dvec3(s.intensity) * cos_theta / r2;
-    }
-  }
-  return sum / double(kSub * kSub);
-}
-
 TEST(PathTracer, PointLightOverPlaneMatchesInverseSquareLaw) {
   const PlaneSetup setup = point_light_over_plane(1.0f);
   const Camera camera(setup.scene.camera);
@@ -155,18 +117,6 @@ TEST(PathTracer, PointLightOverPlaneMatchesInverseSquareLaw) {
   const Film brighter =
       render(point_light_over_plane(1.02f).scene, "path", 64, 3, {{"max_bounces", "1"}});
   EXPECT_LT(pixel_z_test_pass_fraction(brighter, expected), 0.9975);
-}
-
-// A non-absorbing glass sphere under a uniform background of radiance 1 renders as exactly
-// 1 in expectation everywhere: Fresnel, total internal reflection and the 1/η² radiance
-// scaling must balance (TESTING.md, smooth-dielectric furnace).
-Scene glass_furnace(MaterialKind kind, float albedo) {
-  Scene scene;
-  add_material(scene, kind, Color(albedo), 1.5f);
-  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
-  scene.background = Color(1.0f);
-  scene.camera = make_camera(vec3(0.0f, 0.0f, -3.0f), vec3(0.0f, 0.0f, 1.0f), 45.0f, 16, 16);
-  return scene;
 }
 
 TEST(PathTracer, DielectricFurnaceIsOne) {

@@ -9,6 +9,7 @@
 #include <cmath>
 
 #include "algorithms/whitted/whitted_ray_tracer.h"
+#include "analytic_scenes.h"
 #include "common/camera.h"
 #include "common/scene_loader.h"
 #include "scene_builders.h"
@@ -25,6 +26,11 @@ using testing::log_log_slope;
 using testing::make_camera;
 using testing::make_sphere;
 using testing::pixel_z_test_pass_fraction;
+using testing::plane_pixel_expectation;
+using testing::plane_radiance;
+using testing::plane_radiance_at;
+using testing::PlaneSetup;
+using testing::point_light_over_plane;
 using testing::PreparedTracer;
 using testing::render;
 using testing::render_with_stats;
@@ -36,40 +42,6 @@ using whitted::LightSampling;
 
 // ---------------------------------------------------------------------------------------
 // Direct light from point lights, and shadows.
-
-struct PlaneSetup {
-  Scene scene;
-  vec3 light;
-  Color intensity;
-  float albedo;
-};
-
-// Point light of intensity I over a diffuse plane y = 0 of albedo ρ: L = (ρ/π) I cosθ / r².
-PlaneSetup point_light_over_plane(float intensity_scale) {
-  PlaneSetup s;
-  s.albedo = 0.6f;
-  s.light = vec3(0.3f, 1.2f, 0.4f);
-  s.intensity = Color(2.0f, 3.0f, 4.0f);
-  add_material(s.scene, MaterialKind::Diffuse, Color(s.albedo));
-  s.scene.shapes.push_back(facing_quad(vec3(0.0f), vec3(0, 1, 0), 100.0f, 0));
-  s.scene.point_lights.push_back({s.light, s.intensity * intensity_scale});
-  s.scene.camera = make_camera(vec3(0.0f, 2.0f, -2.5f), vec3(0.0f, -2.0f, 2.5f), 50.0f, 24, 24);
-  return s;
-}
-
-// The closed form at a point of the plane, in double precision.
-dvec3 plane_radiance_at(const PlaneSetup& s, const glm::dvec3& p) {
-  const glm::dvec3 to_light = glm::dvec3(s.light) - p;
-  const double r2 = glm::dot(to_light, to_light);
-  const double cos_theta = to_light.y / std::sqrt(r2);
-  return (s.albedo / kPiDouble) * glm::dvec3(s.intensity) * cos_theta / r2;
-}
-
-// ... at the point where the ray meets the plane y = 0 in exact arithmetic.
-dvec3 plane_radiance(const PlaneSetup& s, const Ray& ray) {
-  const double t = -static_cast<double>(ray.origin.y) / ray.direction.y;
-  return plane_radiance_at(s, glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction));
-}
 
 double largest_relative_difference(const dvec3& got, const dvec3& want) {
   double worst = 0.0;
@@ -136,18 +108,6 @@ TEST(WhittedRender, LambertCosineFollowsTheShadingNormal) {
     }
   }
   EXPECT_LT(worst, 2e-6);
-}
-
-// The pixel's expected value: the closed form averaged over its footprint (the camera
-// jitters uniformly inside the pixel), by a 16×16 midpoint rule.
-dvec3 plane_pixel_expectation(const PlaneSetup& s, const Camera& camera, int x, int y) {
-  dvec3 sum(0.0);
-  constexpr int kSub = 16;
-  for (int j = 0; j < kSub; ++j)
-    for (int i = 0; i < kSub; ++i)
-      sum += plane_radiance(s, camera.generate_ray(static_cast<float>(x) + (i + 0.5f) / kSub,
-                                                   static_cast<float>(y) + (j + 0.5f) / kSub));
-  return sum / double(kSub * kSub);
 }
 
 TEST(WhittedRender, PointLightOverPlanePassesPixelZTest) {

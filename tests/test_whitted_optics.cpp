@@ -9,6 +9,7 @@
 
 #include "algorithms/whitted/specular_branches.h"
 #include "algorithms/whitted/whitted_ray_tracer.h"
+#include "analytic_scenes.h"
 #include "common/camera.h"
 #include "common/scene_loader.h"
 #include "scene_builders.h"
@@ -20,6 +21,7 @@ namespace {
 using testing::add_material;
 using testing::cornell_spheres;
 using testing::facing_quad;
+using testing::glass_furnace;
 using testing::kPiDouble;
 using testing::make_camera;
 using testing::make_sphere;
@@ -184,17 +186,6 @@ TEST(WhittedOptics, TotalInternalReflectionStartsAtCriticalAngle) {
 // ---------------------------------------------------------------------------------------
 // Glass: energy conservation and robustness.
 
-// A non-absorbing glass sphere under a uniform background of radiance 1 renders exactly 1:
-// both Fresnel branches are traced, so nothing is random about it.
-Scene glass_furnace(MaterialKind kind, float albedo) {
-  Scene scene;
-  add_material(scene, kind, Color(albedo), 1.5f);
-  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
-  scene.background = Color(1.0f);
-  scene.camera = make_camera(vec3(0.0f, 0.0f, -3.0f), vec3(0.0f, 0.0f, 1.0f), 45.0f, 16, 16);
-  return scene;
-}
-
 const std::map<std::string, std::string> kUntruncated = {{"max_depth", "1000"},
                                                          {"min_contribution", "1e-7"}};
 
@@ -207,6 +198,8 @@ double largest_deviation_from_one(const Film& film) {
   return worst;
 }
 
+// The glass furnace renders exactly 1 here, not only in expectation: Whitted traces both
+// Fresnel branches, so nothing about it is random.
 TEST(WhittedGlass, DielectricFurnaceIsOne) {
   const Film film =
       render(glass_furnace(MaterialKind::Dielectric, 1.0f), "whitted", 8, 5, kUntruncated);
