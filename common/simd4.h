@@ -8,20 +8,26 @@
 // SSE's maxps, which returns its second operand on ties, so max(+0, −0) would differ.
 // A kernel written with these in the scalar code's order of operations therefore matches it
 // bit for bit, which tests/test_path_tracer.cpp checks for the path tracer.
+//
+// The types are GCC/Clang vector extensions, so the arithmetic compiles for any target; on
+// x86-64 (SSE2 is its baseline) they are SSE registers, and only `sqrt` needs an intrinsic.
 #pragma once
 
+#if defined(__SSE2__)
 #include <immintrin.h>
+#endif
 
+#include <cmath>
 #include <cstdint>
 
 namespace gibench::simd4 {
 
-using F4 = __m128;                                        // four floats
+typedef float F4 __attribute__((vector_size(16)));        // four floats
 typedef int32_t I4 __attribute__((vector_size(16)));      // four lane masks (0 or −1) or ints
 typedef uint32_t Bits4 __attribute__((vector_size(16)));  // four floats' bit patterns
 
 inline F4 splat(float v) {
-  return _mm_set1_ps(v);
+  return F4{v, v, v, v};
 }
 inline Bits4 bits(F4 v) {
   return reinterpret_cast<Bits4>(v);
@@ -39,8 +45,12 @@ inline I4 select(I4 mask, I4 a, I4 b) {
   return (mask & a) | (~mask & b);
 }
 
-inline F4 sqrt(F4 v) {
-  return _mm_sqrt_ps(v);
+inline F4 sqrt(F4 v) {  // correctly rounded, as std::sqrt
+#if defined(__SSE2__)
+  return reinterpret_cast<F4>(_mm_sqrt_ps(reinterpret_cast<__m128>(v)));
+#else
+  return F4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+#endif
 }
 inline F4 abs(F4 v) {  // std::fabs: clears the sign bit
   return from_bits(bits(v) & Bits4{0x7fffffffu, 0x7fffffffu, 0x7fffffffu, 0x7fffffffu});

@@ -99,7 +99,7 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounter
   for (size_t l = count; l < kLanes; ++l) lanes[l] = lanes[0];
 
   const auto gather = [&](auto get) {
-    return _mm_setr_ps(get(lanes[0]), get(lanes[1]), get(lanes[2]), get(lanes[3]));
+    return F4{get(lanes[0]), get(lanes[1]), get(lanes[2]), get(lanes[3])};
   };
   const auto gather3 = [&](auto get) {
     return V3{gather([&](const DiffuseLane& l) { return get(l).x; }),
