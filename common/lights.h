@@ -51,15 +51,14 @@ class LightSampler {
   // The cumulative selection probabilities, one per light, the last exactly 1.
   const std::vector<float>& cumulative_probabilities() const { return cdf_; }
   // The emitting triangle that light `light` (from `pick`) is, or nullptr for any other kind
-  // of light; with its selection probability, what `sample` uses to sample it (the path
-  // tracer's four-lane kernel does the triangle case itself).
+  // of light: with selection_probability, what `sample` uses to sample it (the path tracer's
+  // four-lane kernel does the triangle case itself).
   const Emitter* triangle_emitter(size_t light) const {
     const Entry& entry = lights_[light];
     if (entry.kind != Kind::Emitter) return nullptr;
     const Emitter& e = view_.emitters()[entry.index];
     return e.kind == Emitter::Kind::Triangle ? &e : nullptr;
   }
-  float probability(size_t light) const { return probability_[light]; }
 
  private:
   enum class Kind { Emitter, Point, Directional };

@@ -342,6 +342,15 @@ std::vector<double> rmse_curve(const SquareLight& setup, LightSampling sampling,
   return rmse;
 }
 
+// Mutation check: under a 2% brighter light, the mean of kSeeds estimates from 256 points
+// lies more than four standard errors from the true irradiance `expected`.
+void expect_brighter_light_detected(LightSampling sampling, double expected) {
+  const SquareLight brighter = square_light(1.02f);
+  const SceneView brighter_view(brighter.scene);
+  const ErrorStatistics b = error_over_seeds(brighter_view, sampling, 256, expected, kSeeds);
+  EXPECT_GT(std::fabs(b.mean - expected), 4.0 * b.standard_error);
+}
+
 TEST(WhittedAreaLight, RandomIsUnbiasedWithRmseFallingAsInverseSquareRoot) {
   const SquareLight setup = square_light(1.0f);
   const double expected = setup.irradiance();
@@ -359,11 +368,7 @@ TEST(WhittedAreaLight, RandomIsUnbiasedWithRmseFallingAsInverseSquareRoot) {
       rmse_curve(square_light(1.1f), LightSampling::Random, counts, expected, false);
   std::printf("random, 10%% brighter light: RMSE slope %.3f\n", log_log_slope(counts, biased));
   EXPECT_GT(std::fabs(log_log_slope(counts, biased) + 0.5), 0.1);
-  const SquareLight brighter = square_light(1.02f);
-  const SceneView brighter_view(brighter.scene);
-  const ErrorStatistics b =
-      error_over_seeds(brighter_view, LightSampling::Random, 256, expected, kSeeds);
-  EXPECT_GT(std::fabs(b.mean - expected), 4.0 * b.standard_error);
+  expect_brighter_light_detected(LightSampling::Random, expected);
 }
 
 TEST(WhittedAreaLight, StratifiedIsUnbiasedAndConvergesFasterThanRandom) {
@@ -388,11 +393,7 @@ TEST(WhittedAreaLight, StratifiedIsUnbiasedAndConvergesFasterThanRandom) {
       rmse_curve(square_light(1.02f), LightSampling::Stratified, counts, expected, false);
   std::printf("stratified, 2%% brighter light: RMSE slope %.3f\n", log_log_slope(counts, biased));
   EXPECT_GT(log_log_slope(counts, biased), random_slope - 0.3);
-  const SquareLight brighter = square_light(1.02f);
-  const SceneView brighter_view(brighter.scene);
-  const ErrorStatistics b =
-      error_over_seeds(brighter_view, LightSampling::Stratified, 256, expected, kSeeds);
-  EXPECT_GT(std::fabs(b.mean - expected), 4.0 * b.standard_error);
+  expect_brighter_light_detected(LightSampling::Stratified, expected);
 }
 
 TEST(WhittedAreaLight, RandomAndStratifiedDrawFreshPointsGridDoesNot) {

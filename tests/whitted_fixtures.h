@@ -3,12 +3,10 @@
 // rates, and cornell-spheres at a test's resolution.
 #pragma once
 
-#include <gtest/gtest.h>
-
-#include <algorithm>
 #include <cmath>
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "algorithms/whitted/whitted_ray_tracer.h"

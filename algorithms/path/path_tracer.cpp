@@ -196,7 +196,7 @@ bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const
   const size_t light = lights_->pick(sampler.next_1d());
   lane.light = lights_->triangle_emitter(light);
   if (!lane.light) return false;
-  lane.light_probability = lights_->probability(light);
+  lane.light_probability = lights_->selection_probability(light);
   lane.u_light = sampler.next_2d();
   sampler.next_1d();  // u_lobe: a diffuse surface has one lobe
   lane.u_direction = sampler.next_2d();
