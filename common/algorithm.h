@@ -20,6 +20,9 @@ struct AlgorithmInfo {
   FeatureSet supported;               // scene features it models faithfully
   std::vector<SettingSpec> settings;  // with defaults and ranges
   std::string pass_unit;              // what one `advance` pass adds ("sample per pixel")
+  // True when one pass adds exactly one camera sample per pixel: only such algorithms are
+  // compared with each other at equal sample counts (docs/results-schema.md).
+  bool pass_is_sample_per_pixel = false;
 };
 
 class Algorithm {

@@ -26,6 +26,7 @@ int algorithms_command(bool as_json) {
                    {"description", info.description},
                    {"supported_features", info.supported.names()},
                    {"pass_unit", info.pass_unit},
+                   {"pass_is_sample_per_pixel", info.pass_is_sample_per_pixel},
                    {"settings", settings}});
   }
   if (as_json) {

@@ -38,6 +38,7 @@ AlgorithmInfo PathTracer::info() {
                            "first bounce at which Russian roulette may end a path"),
   };
   info.pass_unit = "sample per pixel";
+  info.pass_is_sample_per_pixel = true;
   return info;
 }
 

@@ -51,6 +51,7 @@ AlgorithmInfo PhotonMapper::info() {
                            "unlimited"),
   };
   info.pass_unit = "sample per pixel";
+  info.pass_is_sample_per_pixel = true;
   return info;
 }
 
