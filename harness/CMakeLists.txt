@@ -1,5 +1,8 @@
 # The gibench command-line tool.
 add_library(gibench_harness STATIC
+  budget.cpp
+  render_session.cpp
+  time_budget.cpp
   render_job.cpp
   render_command.cpp
   listing_commands.cpp

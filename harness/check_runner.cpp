@@ -1,10 +1,8 @@
 #include "harness/check_runner.h"
 
 #include <fmt/format.h>
-#include <tbb/global_control.h>
 #include <tbb/info.h>
 
-#include <chrono>
 #include <cstdio>
 #include <set>
 
@@ -14,12 +12,14 @@
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/metrics.h"
+#include "common/stopwatch.h"
 #include "harness/check_baselines.h"
 #include "harness/gate_baseline_comparison.h"
 #include "harness/gate_consistency.h"
 #include "harness/gate_convergence.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
+#include "harness/render_session.h"
 
 namespace gibench {
 
@@ -27,11 +27,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 // The failure maps, in ZTestMaps order.
 constexpr const char* kMapNames[] = {"image", "reference", "variance", "error", "p_value"};
@@ -103,7 +98,7 @@ class CaseRunner {
     CaseReport report;
     report.name = c.name;
     report.algorithm = c.algorithm;
-    const auto start = Clock::now();
+    const Stopwatch stopwatch;
 
     // Input problems (the suite itself is wrong) stop the whole check with exit code 2.
     const Scene scene = load_scene_for_render(c.scene, c.resolution);
@@ -134,7 +129,7 @@ class CaseRunner {
     } catch (const std::exception& e) {
       report.error = e.what();
     }
-    report.seconds = seconds_since(start);
+    report.seconds = stopwatch.seconds();
     return report;
   }
 
@@ -143,22 +138,20 @@ class CaseRunner {
                    const Reference& reference, uint64_t seed) {
     SeedRun run;
     run.seed = seed;
-    std::unique_ptr<Algorithm> algorithm = factory_(c.algorithm);
-    algorithm->prepare(view, settings, seed);
-    run.film.emplace(view.scene().camera.width, view.scene().camera.height);
-    uint64_t passes = 0;
-    for (uint64_t checkpoint : checkpoints_of(c)) {
-      algorithm->advance(*run.film, static_cast<int>(checkpoint - passes));
-      passes = checkpoint;
-      const RgbImage mean = mean_image(*run.film);
-      run.corrected_rel_mse[passes] =
-          noise_corrected_rel_mse(mean, reference.mean, reference.variance_of_mean);
-      run.metrics[passes] = compute_metrics(mean, reference.mean);
-    }
-    run.nonfinite = run.film->total_nonfinite_samples();
-    const json stats = algorithm->stats();
+    RenderSession session(view, factory_(c.algorithm), options_.threads);
+    session.prepare(settings, seed);
+    session.run(Budget::of_samples(c.samples), CheckpointSchedule::at(checkpoints_of(c)),
+                [&](const RenderProgress& progress, const Film& film) {
+                  const RgbImage mean = mean_image(film);
+                  run.corrected_rel_mse[progress.passes] =
+                      noise_corrected_rel_mse(mean, reference.mean, reference.variance_of_mean);
+                  run.metrics[progress.passes] = compute_metrics(mean, reference.mean);
+                });
+    run.nonfinite = session.nonfinite_samples();
+    const json stats = session.stats();
     if (stats.contains("residual_history"))
       run.residual_history = stats["residual_history"].get<std::vector<double>>();
+    run.film.emplace(session.take_film());
     return run;
   }
 
@@ -344,12 +337,11 @@ bool CheckReport::passed() const {
 CheckReport run_check(const CheckSuite& suite, const CheckOptions& options) {
   const AlgorithmFactory factory = options.factory ? options.factory : registry_algorithm_factory();
   const Baselines baselines = load_baselines(suite.baselines);
+  // Every render of the check runs in a RenderSession with this many worker threads.
   const int threads = options.threads > 0 ? options.threads : tbb::info::default_concurrency();
-  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                  static_cast<size_t>(threads));
   CheckReport report;
   report.suite = suite.name;
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   Baselines fresh;
   fresh.provenance = provenance_context();
   fresh.provenance["suite"] = suite.name;
@@ -366,7 +358,7 @@ CheckReport run_check(const CheckSuite& suite, const CheckOptions& options) {
     report.cases.push_back(runner.run(c, case_baseline));
     if (case_baseline) fresh.cases[c.name] = std::move(*case_baseline);
   }
-  report.seconds = seconds_since(start);
+  report.seconds = stopwatch.seconds();
 
   if (options.update_baselines) {
     // A baseline is what a correct algorithm measures: refuse to record one while a gate

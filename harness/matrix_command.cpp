@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "common/json_reader.h"
 #include "harness/commands.h"
 #include "harness/matrix_runner.h"
 #include "reports/report_writer.h"
@@ -26,8 +27,13 @@ bool write_matrix_report(const std::filesystem::path& out) {
 
 int matrix_command(const std::optional<std::filesystem::path>& config_file,
                    const std::filesystem::path& scenes_folder, const MatrixOptions& options) {
-  const MatrixConfig config =
-      config_file ? load_matrix_config(*config_file) : default_matrix_config(scenes_folder);
+  // Resuming without --config finishes the folder's own run, whatever configuration it was
+  // (its scene paths were resolved when it started).
+  const std::filesystem::path saved = options.out / "matrix-config.json";
+  const MatrixConfig config = config_file ? load_matrix_config(*config_file)
+                              : options.resume && std::filesystem::exists(saved)
+                                  ? parse_matrix_config(load_json_file(saved), saved.string(), "")
+                                  : default_matrix_config(scenes_folder);
   const MatrixSummary summary = run_matrix(config, options);
   if (options.cell_index) {
     std::printf("matrix %s: cell %zu %s -> %s\n", config.name.c_str(), *options.cell_index,

@@ -13,14 +13,6 @@ namespace gibench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string Budget::label() const {
-  return kind == Kind::Samples ? fmt::format("{}spp", samples) : fmt::format("{:g}s", seconds);
-}
-
-json Budget::to_json() const {
-  return kind == Kind::Samples ? json{{"samples", samples}} : json{{"seconds", seconds}};
-}
-
 namespace {
 
 // Labels become folder names: letters, digits, '-', '_' and '.' only.
@@ -37,15 +29,22 @@ bool is_safe_label(const std::string& label) {
 MatrixConfig parse_matrix_config(const json& root, const std::string& file,
                                  const fs::path& base_folder) {
   MatrixConfig config;
+  config.file = file;
   JsonObject top = JsonValue(root, file).as_object();
   top.get_int("format", Range::closed(1, 1));
   config.name = top.get_string_or("name", "matrix");
 
   json resolved_scenes = json::array();
+  std::set<std::string> scene_stems;
   for (const JsonValue& scene : top.required("scenes", "an array of scene files").as_array(1)) {
     fs::path path = scene.as_nonempty_string();
     if (path.is_relative()) path = base_folder / path;
+    // Cell ids and result keys are named after the file stem, so two scenes may not share it.
+    if (!scene_stems.insert(path.stem().string()).second)
+      scene.fail("a second scene named '" + path.stem().string() +
+                 "' (scenes are told apart by their file name without its folder and extension)");
     config.scenes.push_back(path);
+    config.scene_paths.push_back(scene.path());
     resolved_scenes.push_back(path.string());
   }
 
@@ -92,6 +91,7 @@ MatrixConfig parse_matrix_config(const json& root, const std::string& file,
     }
   }
 
+  std::set<std::string> budget_labels;
   for (const JsonValue& item : top.required("budgets", "an array of budgets").as_array(1)) {
     JsonObject b = item.as_object();
     Budget budget;
@@ -105,11 +105,19 @@ MatrixConfig parse_matrix_config(const json& root, const std::string& file,
       budget.seconds = b.get_double("seconds", Range::greater_than(0.0));
     }
     b.finish();
+    if (!budget_labels.insert(budget.label()).second)
+      item.fail("budget " + budget.label() + " is given twice");
     config.budgets.push_back(budget);
   }
 
-  for (const JsonValue& seed : top.required("seeds", "an array of seeds").as_array(1))
-    config.seeds.push_back(static_cast<uint64_t>(seed.as_int64(Range::at_least(0.0))));
+  std::set<uint64_t> seeds;
+  for (const JsonValue& seed : top.required("seeds", "an array of seeds").as_array(1)) {
+    const auto value = static_cast<uint64_t>(seed.as_int64(Range::at_least(0.0)));
+    // A repeated seed would render the same image twice and count it as two independent runs.
+    if (!seeds.insert(value).second)
+      seed.fail("seed " + std::to_string(value) + " is given twice; seeds must differ");
+    config.seeds.push_back(value);
+  }
 
   if (auto reference = top.optional("reference")) {
     JsonObject r = reference->as_object();
@@ -131,19 +139,31 @@ MatrixConfig load_matrix_config(const fs::path& file) {
 }
 
 MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
-  // Sized to finish in about four minutes on the 2-core machine with a cold reference store:
-  // every algorithm, on the Cornell box, its spheres variant, the furnace and a point-light
-  // caustic (where photon mapping shines and the path tracer cannot go), at two equal-sample
-  // and two equal-time budgets, two seeds each. References use 512 samples (passes for
-  // sppm): their noise floor is recorded and errors below it are flagged.
+  // Sized to finish in about four minutes on a 2-core machine: every algorithm variant, on the
+  // Cornell box, its spheres variant, the furnace and a point-light caustic (where photon
+  // mapping shines and the path tracer cannot go), at 128x128, at two equal-sample and two
+  // equal-time budgets, two seeds each. A time budget covers prepare + render and ends within
+  // 5% of its seconds only when one pass is finer than that, so the coarse-grained
+  // algorithms run with finer passes than their defaults: SPPM traces 20,000 photons per pass
+  // (about 25 ms here), progressive radiosity shoots 16 patches per pass, and photon mapping
+  // gathers with one ray per camera sample (a pass of 1 sample per pixel with 8 gather rays
+  // takes about 0.6 s at this resolution, longer than the shorter budget allows).
   const json config = {
       {"format", 1},
       {"name", "default"},
       {"scenes",
        {"cornell-box.json", "cornell-spheres.json", "furnace.json", "caustic-point.json"}},
-      {"resolution", {64, 64}},
-      {"algorithms", "all"},
-      {"budgets", {{{"samples", 4}}, {{"samples", 16}}, {{"seconds", 0.5}}, {{"seconds", 2.0}}}},
+      {"resolution", {128, 128}},
+      {"algorithms",
+       {{{"name", "path"}},
+        {{"name", "whitted"}},
+        {{"name", "photon"}, {"settings", {{"gather_rays", 1}}}},
+        {{"name", "sppm"}, {"settings", {{"photons_per_pass", 20000}}}},
+        {{"name", "radiosity"}, {"settings", {{"shots_per_pass", 16}}}},
+        {{"name", "radiosity"},
+         {"label", "radiosity-hierarchical"},
+         {"settings", {{"solver", "hierarchical"}}}}}},
+      {"budgets", {{{"samples", 4}}, {{"samples", 16}}, {{"seconds", 1.0}}, {{"seconds", 3.0}}}},
       {"seeds", {1, 2}},
       {"reference", {{"samples", 512}, {"seed", 0}}},
       {"target_rel_mse", 1e-2}};

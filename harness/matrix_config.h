@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "harness/budget.h"
+
 namespace gibench {
 
 struct AlgorithmVariant {
@@ -16,17 +18,11 @@ struct AlgorithmVariant {
   nlohmann::json settings = nlohmann::json::object();  // as given (validated)
 };
 
-struct Budget {
-  enum class Kind { Samples, Seconds } kind = Kind::Samples;
-  uint64_t samples = 0;
-  double seconds = 0.0;
-  std::string label() const;  // "64spp", "0.5s"
-  nlohmann::json to_json() const;
-};
-
 struct MatrixConfig {
   std::string name = "matrix";
+  std::string file;                           // the configuration file, for messages
   std::vector<std::filesystem::path> scenes;  // resolved paths
+  std::vector<std::string> scene_paths;       // their JSON paths ("scenes[1]"), for messages
   std::optional<std::pair<int, int>> resolution;
   std::vector<AlgorithmVariant> variants;
   std::vector<Budget> budgets;
@@ -38,9 +34,9 @@ struct MatrixConfig {
 };
 
 // Parses and validates a configuration (InputError naming the file and JSON path): unknown
-// algorithms, settings and keys, bad ranges, duplicate labels. Scene paths are relative to
-// `base_folder`. Scene files themselves are read when their cells run, so a broken scene
-// fails its cells rather than the whole matrix.
+// algorithms, settings and keys, bad ranges, duplicate labels, scenes, budgets and seeds.
+// Scene paths are relative to `base_folder`. The scene files themselves are loaded and
+// checked by run_matrix before any cell runs (validate_matrix_inputs).
 MatrixConfig parse_matrix_config(const nlohmann::json& json, const std::string& file,
                                  const std::filesystem::path& base_folder);
 MatrixConfig load_matrix_config(const std::filesystem::path& file);

@@ -3,12 +3,10 @@
 #include <embree3/rtcore_config.h>
 #include <fmt/format.h>
 #include <sys/resource.h>
-#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <tbb/version.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <map>
@@ -19,9 +17,12 @@
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/metrics.h"
+#include "common/stopwatch.h"
 #include "harness/matrix_derived.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
+#include "harness/render_session.h"
+#include "harness/time_budget.h"
 
 namespace gibench {
 
@@ -31,10 +32,13 @@ using nlohmann::json;
 namespace {
 
 constexpr int kResultsSchemaVersion = 1;
-using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
+// The 1-minute load average (/proc/loadavg), or null where it cannot be read.
+json load_average() {
+  std::ifstream in("/proc/loadavg");
+  double one_minute = 0.0;
+  if (in >> one_minute) return one_minute;
+  return nullptr;
 }
 
 uint64_t peak_rss_bytes() {
@@ -63,6 +67,35 @@ json machine_context() {
   return context;
 }
 
+// The cell's `budget_outcome` and `at_budget` (docs/results-schema.md): whether the budget
+// held, and the image error at exactly the budget, or null when no checkpoint comes under it.
+std::pair<json, json> budget_outcome(const Budget& budget,
+                                     const std::vector<BudgetCheckpoint>& curve) {
+  const BudgetCheckpoint& final_point = curve.back();
+  if (budget.kind == Budget::Kind::Samples)
+    return {{{"kind", "samples"}, {"status", "exact"}, {"samples", budget.samples}},
+            {{"method", "final"},
+             {"seconds", final_point.total_seconds},
+             {"passes", final_point.passes},
+             {"metrics", final_point.metrics}}};
+  const TimeBudgetOutcome t = classify_time_budget(curve, budget.seconds);
+  const json outcome = {{"kind", "seconds"},
+                        {"status", time_budget_status_name(t.status)},
+                        {"tolerance", kTimeBudgetTolerance},
+                        {"budget_seconds", t.budget_seconds},
+                        {"cost_seconds", t.cost_seconds},
+                        {"ratio", t.ratio()},
+                        {"minimum_cost_seconds", t.minimum_cost_seconds}};
+  if (t.status == TimeBudgetOutcome::Status::OverBudget) return {outcome, nullptr};
+  const bool interpolated = t.status == TimeBudgetOutcome::Status::Interpolated;
+  json at = {{"method", interpolated ? "interpolated" : "final"},
+             {"seconds", t.at_budget.total_seconds},
+             {"passes", t.at_budget.passes},
+             {"metrics", t.at_budget.metrics}};
+  if (interpolated) at["between_checkpoints"] = {t.before, t.after};
+  return {outcome, at};
+}
+
 std::optional<json> read_json_file(const fs::path& file) {
   std::ifstream in(file);
   if (!in) return std::nullopt;
@@ -77,7 +110,6 @@ std::optional<json> read_json_file(const fs::path& file) {
 struct SceneContext {
   std::optional<Scene> scene;
   std::unique_ptr<SceneView> view;
-  std::string load_error;
   bool reference_tried = false;
   std::optional<Reference> reference;
   std::string reference_error;
@@ -88,30 +120,56 @@ class MatrixRun {
   MatrixRun(const MatrixConfig& config, const MatrixOptions& options)
       : config_(config), options_(options), machine_(provenance_context()) {}
 
-  SceneContext& scene(size_t index) {
-    auto& slot = scenes_[index];
-    if (!slot) {
-      slot = std::make_unique<SceneContext>();
+  // Loads every scene that `cells` use and checks that its reference can be had, before any
+  // cell runs or anything is written: a bad scene is an InputError naming the scene file,
+  // the JSON path in it and the configuration entry that names it.
+  void load_scenes(const std::vector<CellSpec>& cells) {
+    for (const CellSpec& cell : cells) {
+      auto& slot = scenes_[cell.scene];
+      if (slot) continue;
+      const fs::path& file = config_.scenes[cell.scene];
+      const std::string named_by =
+          " (" + config_.file + ": " + config_.scene_paths[cell.scene] + ")";
       try {
-        slot->scene = load_scene_for_render(config_.scenes[index], config_.resolution);
-        slot->view = std::make_unique<SceneView>(*slot->scene);
+        slot = std::make_unique<SceneContext>();
+        slot->scene = load_scene_for_render(file, config_.resolution);
+        // The reference is needed only when some variant can model the scene.
+        const FeatureSet required = required_features(*slot->scene);
+        bool any_applicable = false;
+        for (const AlgorithmVariant& variant : config_.variants)
+          any_applicable |=
+              required.missing_from(find_algorithm(variant.algorithm).info().supported).empty();
+        if (any_applicable) look_up_reference(reference_request(cell.scene), options_.store);
+      } catch (const InputError& e) {
+        throw InputError(e.file(), e.where(), e.detail() + named_by);
       } catch (const std::exception& e) {
-        slot->load_error = e.what();
+        throw InputError(file.string(), "",
+                         std::string("cannot load the scene: ") + e.what() + named_by);
       }
     }
-    return *slot;
+  }
+
+  SceneContext& scene(size_t index) {
+    SceneContext& context = *scenes_.at(index);
+    if (!context.view) context.view = std::make_unique<SceneView>(*context.scene);
+    return context;
+  }
+
+  ReferenceRequest reference_request(size_t index) const {
+    ReferenceRequest request;
+    request.scene_file = config_.scenes[index];
+    request.samples_per_pixel = config_.reference_samples;
+    request.resolution = config_.resolution;
+    request.seed = config_.reference_seed;
+    request.threads = options_.threads;
+    return request;
   }
 
   const Reference* reference(size_t index) {
     SceneContext& context = scene(index);
     if (!context.reference_tried) {
       context.reference_tried = true;
-      ReferenceRequest request;
-      request.scene_file = config_.scenes[index];
-      request.samples_per_pixel = config_.reference_samples;
-      request.resolution = config_.resolution;
-      request.seed = config_.reference_seed;
-      request.threads = options_.threads;
+      const ReferenceRequest request = reference_request(index);
       try {
         std::fprintf(stderr, "reference for %s ...\n", config_.scenes[index].string().c_str());
         context.reference = obtain_reference(request, options_.store);
@@ -138,7 +196,9 @@ class MatrixRun {
                 // Where the cell ran: a distributed run spreads cells over nodes, and
                 // equal-time comparisons are only fair on one CPU model (matrix_derived.h).
                 {"host", machine_["host"]},
-                {"cpu", machine_["cpu"]}};
+                {"cpu", machine_["cpu"]},
+                // Times from a machine busy with other work are slower and noisier.
+                {"load_average_at_start", load_average()}};
     auto fail = [&](const std::string& reason) {
       out["status"] = "failed";
       out["reason"] = reason;
@@ -146,7 +206,6 @@ class MatrixRun {
     };
 
     SceneContext& context = scene(cell.scene);
-    if (!context.scene) return fail("cannot load the scene: " + context.load_error);
     const AlgorithmEntry& entry = find_algorithm(variant.algorithm);
     const AlgorithmInfo info = entry.info();
     const FeatureSet missing = required_features(*context.scene).missing_from(info.supported);
@@ -163,63 +222,52 @@ class MatrixRun {
       const Settings settings =
           Settings::resolve_json(info.settings, variant.settings, info.name, "matrix", "settings");
       out["settings"] = settings.to_json();
-      const int threads =
-          options_.threads > 0 ? options_.threads : tbb::info::default_concurrency();
-      tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                      static_cast<size_t>(threads));
-      out["threads"] = threads;
+      RenderSession session(*context.view, entry.create(), options_.threads);
+      out["threads"] = session.threads();
+      session.prepare(settings, cell.seed);
 
-      std::unique_ptr<Algorithm> algorithm = entry.create();
-      const auto prepare_start = Clock::now();
-      algorithm->prepare(*context.view, settings, cell.seed);
-      const double prepare_seconds = seconds_since(prepare_start);
-
-      Film film(context.scene->camera.width, context.scene->camera.height);
-      json checkpoints = json::array();
-      double render_seconds = 0.0, harness_seconds = 0.0;
-      uint64_t passes = 0, next_checkpoint = 1;
       const double noise_floor =
           std::pow(reference->provenance.value("noise_mean_relative_standard_error", 0.0), 2.0);
-      auto checkpoint = [&] {
-        const auto start = Clock::now();
+      json checkpoints = json::array();
+      std::vector<BudgetCheckpoint> curve;
+      double harness_seconds = 0.0;
+      auto checkpoint = [&](const RenderProgress& progress, const Film& film) {
+        const Stopwatch stopwatch;
         const ImageMetrics m = compute_metrics(mean_image(film), reference->mean);
+        const json metrics = metrics_json(m);
         checkpoints.push_back(
-            {{"passes", passes},
-             {"render_seconds", render_seconds},
-             {"total_seconds", prepare_seconds + render_seconds},
-             {"metrics", metrics_json(m)},
-             {"below_reference_noise_floor", m.rel_mse < noise_floor},
+            {{"passes", progress.passes},
+             {"render_seconds", progress.render_seconds},
+             {"total_seconds", progress.total_seconds()},
+             {"metrics", metrics},
+             {"below_reference_noise_floor", m.rel_mse < kRankableNoiseFloorFactor * noise_floor},
              {"nonfinite_samples", film.total_nonfinite_samples()},
-             {"rays_cast", algorithm->stats().value("rays_cast", json(nullptr))}});
-        harness_seconds += seconds_since(start);
+             {"rays_cast", session.stats().value("rays_cast", json(nullptr))}});
+        curve.push_back({static_cast<double>(progress.passes), progress.total_seconds(), metrics});
+        harness_seconds += stopwatch.seconds();
       };
-      // Passes grow geometrically (×2) between checkpoints; a sample budget ends exactly on
-      // its count, a time budget when the algorithm's own time reaches it.
-      while (true) {
-        uint64_t step = next_checkpoint - passes;
-        if (budget.kind == Budget::Kind::Samples) step = std::min(step, budget.samples - passes);
-        const auto start = Clock::now();
-        algorithm->advance(film, static_cast<int>(step));
-        render_seconds += seconds_since(start);
-        passes += step;
-        checkpoint();
-        next_checkpoint = 2 * passes;
-        if (budget.kind == Budget::Kind::Samples ? passes >= budget.samples
-                                                 : render_seconds >= budget.seconds)
-          break;
-      }
+      // Passes double between checkpoints; a sample budget ends exactly on its count, a time
+      // budget within 5% of its seconds of prepare + render (harness/time_budget.h).
+      session.run(budget, CheckpointSchedule::doubling(), checkpoint);
 
-      const uint64_t nonfinite = film.total_nonfinite_samples();
-      out["prepare_seconds"] = prepare_seconds;
-      out["render_seconds"] = render_seconds;
+      const RenderProgress& progress = session.progress();
+      const uint64_t nonfinite = session.nonfinite_samples();
+      out["prepare_seconds"] = progress.prepare_seconds;
+      out["render_seconds"] = progress.render_seconds;
+      out["cost_seconds"] = progress.total_seconds();
       out["harness_seconds"] = harness_seconds;
-      out["passes"] = passes;
+      out["passes"] = progress.passes;
+      out["advance_calls"] = progress.advance_calls;
       out["pass_unit"] = info.pass_unit;
-      out["stats"] = algorithm->stats();
+      out["pass_is_sample_per_pixel"] = info.pass_is_sample_per_pixel;
+      out["stats"] = session.stats();
       out["process_peak_rss_bytes"] = peak_rss_bytes();
       out["nonfinite_samples"] = nonfinite;
       out["checkpoints"] = checkpoints;
       out["final_metrics"] = checkpoints.back()["metrics"];
+      const auto [outcome, at_budget] = budget_outcome(budget, curve);
+      out["budget_outcome"] = outcome;
+      out["at_budget"] = at_budget;
       out["reference"] = {
           // Absolute, so `gibench report` finds it from any working directory.
           {"folder", fs::absolute(reference->folder).string()},
@@ -231,8 +279,8 @@ class MatrixRun {
           {"noise_floor_rel_mse", noise_floor}};
 
       const fs::path folder = options_.out / "cells" / cell.id;
-      write_exr(folder / "image.exr", film);
-      write_png(folder / "image.png", film);
+      write_exr(folder / "image.exr", session.film());
+      write_png(folder / "image.png", session.film());
       out["images"] = {{"exr", "cells/" + cell.id + "/image.exr"},
                        {"png", "cells/" + cell.id + "/image.png"}};
       if (nonfinite > 0) return fail(fmt::format("{} NaN/Inf samples", nonfinite));
@@ -252,6 +300,15 @@ class MatrixRun {
 
 fs::path cell_file(const fs::path& out, const CellSpec& cell) {
   return out / "cells" / cell.id / "cell.json";
+}
+
+// The cell's record when it is committed: a valid cell.json whose status is ok or
+// not_applicable. A failed cell is not a result to keep: a resumed run computes it again
+// (a deterministic failure, such as NaN samples, then fails again and says so).
+std::optional<json> committed_cell(const fs::path& out, const CellSpec& cell) {
+  auto record = read_json_file(cell_file(out, cell));
+  if (!record || !record->is_object() || record->value("status", "") == "failed") return {};
+  return record;
 }
 
 // results.json from the cell files present in `out`, for the cells in `cells`.
@@ -315,7 +372,7 @@ void prepare_matrix_output(const MatrixConfig& config, const fs::path& out, bool
 std::vector<CellSpec> uncommitted_cells(const MatrixConfig& config, const fs::path& out) {
   std::vector<CellSpec> missing;
   for (const CellSpec& cell : enumerate_cells(config))
-    if (!read_json_file(cell_file(out, cell))) missing.push_back(cell);
+    if (!committed_cell(out, cell)) missing.push_back(cell);
   return missing;
 }
 
@@ -332,8 +389,6 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     if (*saved != config.source)
       throw InputError("--out", options.out.string(),
                        "holds a run of a different configuration; --cell needs the same one");
-  } else {
-    prepare_matrix_output(config, options.out, options.resume);
   }
 
   const std::vector<CellSpec> all = enumerate_cells(config);
@@ -347,23 +402,25 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
       mine.push_back(cell);
   const json shard = {{"index", options.shard_index}, {"count", options.shard_count}};
 
+  // Every input is checked before anything is written (exit 2 on a bad scene).
+  MatrixRun run(config, options);
+  run.load_scenes(mine);
+  if (!single_cell) prepare_matrix_output(config, options.out, options.resume);
+
   MatrixSummary summary;
   summary.cells_in_run = mine.size();
-  MatrixRun run(config, options);
   const bool terminal = isatty(fileno(stderr));
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   size_t done = 0, computed_now = 0;
   for (const CellSpec& cell : mine) {
     ++done;
     if (options.resume || single_cell) {
-      if (auto existing = read_json_file(cell_file(options.out, cell))) {
-        const std::string status = (*existing)["status"];
-        summary.cells_failed += status == "failed";
-        summary.cells_not_applicable += status == "not_applicable";
+      if (auto existing = committed_cell(options.out, cell)) {
+        summary.cells_not_applicable += (*existing)["status"] == "not_applicable";
         continue;
       }
     }
-    const double elapsed = seconds_since(start);
+    const double elapsed = stopwatch.seconds();
     const double eta = computed_now > 0 ? elapsed / static_cast<double>(computed_now) *
                                               static_cast<double>(mine.size() - done + 1)
                                         : std::nan("");

@@ -64,6 +64,11 @@ Reference import_external_reference(const std::filesystem::path& scene_file,
                                     const std::filesystem::path& exr,
                                     const std::filesystem::path& store);
 
+// An error is told apart from a reference only when it is at least this many times the
+// reference's noise floor (the square of mean_relative_standard_error); below it, it is a tie
+// within reference noise, never a win (docs/results-schema.md).
+inline constexpr double kRankableNoiseFloorFactor = 10.0;
+
 // Mean over pixels and channels of √(variance of the mean) / (|mean| + 0.01): the
 // reference's own relative noise floor.
 double mean_relative_standard_error(const RgbImage& mean, const RgbImage& variance_of_mean);

@@ -1,10 +1,8 @@
 #include "harness/render_job.h"
 
-#include <tbb/global_control.h>
 #include <tbb/info.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <ctime>
 #include <fstream>
 #include <sstream>
@@ -14,7 +12,10 @@
 #include "common/content_hash.h"
 #include "common/input_error.h"
 #include "common/scene_loader.h"
+#include "common/stopwatch.h"
 #include "gibench_version.h"
+#include "harness/render_session.h"
+#include "harness/time_budget.h"
 
 namespace gibench {
 
@@ -22,11 +23,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string cpu_model() {
   std::ifstream in("/proc/cpuinfo");
@@ -111,8 +107,6 @@ RenderOutcome run_render(const RenderRequest& request) {
   const Settings settings = Settings::resolve(info.settings, request.settings, info.name);
 
   const int threads = request.threads > 0 ? request.threads : tbb::info::default_concurrency();
-  tbb::global_control parallelism(tbb::global_control::max_allowed_parallelism,
-                                  static_cast<size_t>(threads));
 
   RenderOutcome outcome;
   json& record = outcome.record;
@@ -130,42 +124,42 @@ RenderOutcome run_render(const RenderRequest& request) {
   record["resolution"] = {scene.camera.width, scene.camera.height};
   record["budget"] = request.budget.samples_per_pixel
                          ? json{{"kind", "samples"}, {"value", *request.budget.samples_per_pixel}}
-                         : json{{"kind", "time"}, {"value", *request.budget.seconds}};
+                         : json{{"kind", "time"},
+                                {"value", *request.budget.seconds},
+                                {"covers", "prepare + render"}};
 
-  const auto build_start = Clock::now();
+  const Stopwatch build;
   const SceneView view(scene);
-  const double build_seconds = seconds_since(build_start);
+  const double build_seconds = build.seconds();
 
-  std::unique_ptr<Algorithm> algorithm = entry.create();
-  const auto prepare_start = Clock::now();
-  algorithm->prepare(view, settings, request.seed);
-  const double prepare_seconds = seconds_since(prepare_start);
-
-  outcome.film.emplace(scene.camera.width, scene.camera.height);
-  Film& film = *outcome.film;
-  uint64_t passes = 0;
-  // Only the algorithm's own work is inside the timed region.
-  double render_seconds = 0.0;
-  if (request.budget.samples_per_pixel) {
-    const auto start = Clock::now();
-    algorithm->advance(film, static_cast<int>(*request.budget.samples_per_pixel));
-    render_seconds = seconds_since(start);
-    passes = *request.budget.samples_per_pixel;
-  } else {
-    while (render_seconds < *request.budget.seconds) {
-      const auto start = Clock::now();
-      algorithm->advance(film, 1);
-      render_seconds += seconds_since(start);
-      ++passes;
-    }
-  }
+  const Budget budget = request.budget.samples_per_pixel
+                            ? Budget::of_samples(*request.budget.samples_per_pixel)
+                            : Budget::of_seconds(*request.budget.seconds);
+  RenderSession session(view, entry.create(), request.threads);
+  session.prepare(settings, request.seed);
+  session.run(budget, CheckpointSchedule::final_only());
+  const RenderProgress& progress = session.progress();
+  outcome.film.emplace(session.take_film());
+  const Film& film = *outcome.film;
+  const uint64_t passes = progress.passes;
+  const double prepare_seconds = progress.prepare_seconds;
+  const double render_seconds = progress.render_seconds;
+  if (budget.kind == Budget::Kind::Seconds)
+    record["budget_outcome"] = {
+        {"budget_seconds", budget.seconds},
+        {"cost_seconds", progress.total_seconds()},
+        {"ratio", progress.total_seconds() / budget.seconds},
+        {"tolerance", kTimeBudgetTolerance},
+        {"within_tolerance",
+         std::fabs(progress.total_seconds() / budget.seconds - 1.0) <= kTimeBudgetTolerance}};
 
   const uint64_t nonfinite = film.total_nonfinite_samples();
   record["passes"] = passes;
   record["pass_unit"] = info.pass_unit;
   record["time_seconds"] = {
       {"scene_build", build_seconds}, {"prepare", prepare_seconds}, {"render", render_seconds}};
-  record["stats"] = algorithm->stats();
+  record["advance_calls"] = progress.advance_calls;
+  record["stats"] = session.stats();
   record["stats"]["geometry_bytes"] = view.geometry_bytes();
   record["samples_total"] = film.total_samples();
   record["nonfinite_samples"] = nonfinite;

@@ -3,12 +3,12 @@
 // one fails; with --mutate (each case's broken input), 0 when every mutation is caught.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cstdio>
 #include <system_error>
 
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/stopwatch.h"
 #include "harness/commands.h"
 #include "harness/render_job.h"
 #include "harness/stress_runner.h"
@@ -51,10 +51,9 @@ int stress_command(const StressOptions& options) {
   // Bad names are refused before anything is created or run.
   check_stress_selection(options);
   prepare_output_folder(options.out);
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   const std::vector<StressRow> rows = run_stress_cases(options);
-  const double total =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total = stopwatch.seconds();
 
   json report;
   report["schema"] = "gibench-stress/1";

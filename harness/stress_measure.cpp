@@ -1,6 +1,5 @@
 #include "harness/stress_measure.h"
 
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -9,6 +8,7 @@
 #include "common/scene_loader.h"
 #include "common/settings.h"
 #include "common/statistics.h"
+#include "harness/render_session.h"
 
 namespace gibench {
 
@@ -30,15 +30,24 @@ int stress_passes(const std::string& algorithm) {
   return 64;
 }
 
+namespace {
+
+// The stress settings of `algorithm` with `overrides` replacing single ones, checked first:
+// a bad value is an InputError before any Embree work.
+Settings resolved_stress_settings(const AlgorithmInfo& info,
+                                  const std::map<std::string, std::string>& overrides) {
+  std::map<std::string, std::string> values = stress_settings(info.name);
+  for (const auto& [key, value] : overrides) values[key] = value;
+  return Settings::resolve(info.settings, values, info.name, "stress");
+}
+
+}  // namespace
+
 PreparedAlgorithm::PreparedAlgorithm(const Scene& scene, const std::string& algorithm,
                                      uint64_t seed,
                                      const std::map<std::string, std::string>& overrides) {
   const AlgorithmEntry& entry = find_algorithm(algorithm);
-  const AlgorithmInfo info = entry.info();
-  std::map<std::string, std::string> values = stress_settings(algorithm);
-  for (const auto& [key, value] : overrides) values[key] = value;
-  // Settings first: a bad value is an InputError before any Embree work.
-  const Settings settings = Settings::resolve(info.settings, values, info.name, "stress");
+  const Settings settings = resolved_stress_settings(entry.info(), overrides);
   view_ = std::make_unique<SceneView>(scene);
   algorithm_ = entry.create();
   algorithm_->prepare(*view_, settings, seed);
@@ -72,15 +81,20 @@ const Film& scale_base_film(const StressContext& context, const std::string& alg
 
 StressRender stress_render(const Scene& scene, const std::string& algorithm, uint64_t seed,
                            const std::map<std::string, std::string>& overrides, int passes) {
-  const auto start = std::chrono::steady_clock::now();
-  PreparedAlgorithm prepared(scene, algorithm, seed, overrides);
+  const AlgorithmEntry& entry = find_algorithm(algorithm);
+  const Settings settings = resolved_stress_settings(entry.info(), overrides);
+  const SceneView view(scene);
+  RenderSession session(view, entry.create(), 0);
+  session.prepare(settings, seed);
+  session.run(
+      Budget::of_samples(static_cast<uint64_t>(passes > 0 ? passes : stress_passes(algorithm))),
+      CheckpointSchedule::final_only());
   StressRender out;
-  out.film = Film(scene.camera.width, scene.camera.height);
-  prepared.advance(out.film, passes > 0 ? passes : stress_passes(algorithm));
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  out.stats = prepared.stats();
-  if (const uint64_t bad = out.film.total_nonfinite_samples(); bad > 0)
+  out.seconds = session.progress().total_seconds();
+  out.stats = session.stats();
+  if (const uint64_t bad = session.nonfinite_samples(); bad > 0)
     throw std::runtime_error(std::to_string(bad) + " NaN/Inf samples");
+  out.film = session.take_film();
   return out;
 }
 

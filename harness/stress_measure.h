@@ -18,7 +18,7 @@ namespace gibench {
 struct StressRender {
   Film film{1, 1};
   nlohmann::json stats;
-  double seconds = 0.0;  // prepare + advance
+  double seconds = 0.0;  // prepare + render (RenderSession)
 };
 
 // Renders `scene` with `algorithm` at the pass count and settings of stress_settings(),

@@ -1,11 +1,11 @@
 #include "harness/stress_runner.h"
 
-#include <chrono>
 #include <cstdio>
 
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/nearest_name.h"
+#include "common/stopwatch.h"
 
 namespace gibench {
 
@@ -26,7 +26,7 @@ void check_case_names(const std::vector<std::string>& wanted) {
 StressRow run_one(const StressCase& c, const StressContext& context, const std::string& algorithm,
                   bool mutate) {
   StressRow row{c.name, c.family, c.criterion, algorithm, {}, 0.0};
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   try {
     row.outcome = c.run(context, algorithm);
   } catch (const std::exception& e) {
@@ -35,7 +35,7 @@ StressRow run_one(const StressCase& c, const StressContext& context, const std::
     row.outcome.figure_name = "run";
     row.outcome.detail = std::string("run failed: ") + e.what();
   }
-  row.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  row.seconds = stopwatch.seconds();
   if (!mutate && row.outcome.status == StressStatus::Fail) {
     const auto limit = c.known_limits.find(algorithm);
     if (limit != c.known_limits.end()) {

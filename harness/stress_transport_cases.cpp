@@ -4,7 +4,6 @@
 // both ends of their size.
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -12,6 +11,7 @@
 #include "common/input_error.h"
 #include "common/scene_loader.h"
 #include "common/statistics.h"
+#include "common/stopwatch.h"
 #include "harness/stress_families.h"
 #include "harness/stress_measure.h"
 
@@ -302,14 +302,13 @@ StressOutcome run_too_many_photons(const StressContext& context, const std::stri
   StressOutcome out;
   out.figure_name = "refused up front with the estimate (1) or not (0)";
   out.threshold = "== 1, in under 1 s";
-  const auto start = std::chrono::steady_clock::now();
+  const Stopwatch stopwatch;
   try {
     stress_render(scene, algorithm, context.seed, {{photon_setting(algorithm), count}}, 1);
     out.figure = 0.0;
     out.detail = count + " photons were not refused";
   } catch (const InputError& e) {
-    const double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double seconds = stopwatch.seconds();
     const std::string message = e.what();
     const bool explained =
         message.find("GB") != std::string::npos && message.find("available") != std::string::npos;

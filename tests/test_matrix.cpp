@@ -113,22 +113,42 @@ TEST_F(MatrixTest, UnmodelableSceneGivesNotApplicableCells) {
   EXPECT_FALSE(fs::exists(root_ / "store" / "references"));  // no reference was needed
 }
 
-TEST_F(MatrixTest, FailedCellsAreRecordedAndTheRestRun) {
+TEST_F(MatrixTest, BrokenSceneIsRefusedBeforeAnythingIsWritten) {
   const fs::path broken = write("broken.json", "{\"format\": 1, \"camera\": }");
   json j = tiny_config();
   j["scenes"].push_back(broken.string());
-  const MatrixSummary summary = run_matrix(parse_matrix_config(j, "f.json", root_), options("out"));
-  EXPECT_EQ(summary.cells_failed, 8u);
-  const json r = results(root_ / "out");
-  size_t ok = 0;
-  for (const json& cell : r["cells"]) {
-    if (cell["status"] == "ok") ++ok;
-    if (cell["status"] == "failed") {
-      EXPECT_NE(cell["reason"].get<std::string>().find("broken.json: 1:"), std::string::npos)
-          << cell["reason"];
-    }
+  try {
+    run_matrix(parse_matrix_config(j, "f.json", root_), options("out"));
+    ADD_FAILURE() << "a broken scene was not refused";
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("broken.json: 1:"), std::string::npos) << message;
+    EXPECT_NE(message.find("f.json: scenes[1]"), std::string::npos) << message;
   }
-  EXPECT_EQ(ok, 8u);
+  EXPECT_FALSE(fs::exists(root_ / "out"));  // nothing written, not even the configuration
+  // A scene file that is not there at all, likewise.
+  j["scenes"][1] = (root_ / "missing.json").string();
+  EXPECT_THROW(run_matrix(parse_matrix_config(j, "f.json", root_), options("out")), InputError);
+  EXPECT_FALSE(fs::exists(root_ / "out"));
+}
+
+TEST_F(MatrixTest, ResumeRetriesFailedCells) {
+  const MatrixConfig config = parse_matrix_config(tiny_config(), "tiny.json", root_);
+  run_matrix(config, options("out"));
+  // As if this cell had failed (a crash in its algorithm, a reference that could not be had).
+  const fs::path failed = root_ / "out" / "cells" / "furnace__path__4spp__seed1" / "cell.json";
+  json record = json::parse(std::ifstream(failed));
+  record["status"] = "failed";
+  record["reason"] = "simulated";
+  std::ofstream(failed) << record.dump();
+  EXPECT_EQ(uncommitted_cells(config, root_ / "out").size(), 1u);
+  MatrixOptions resume = options("out");
+  resume.resume = true;
+  const MatrixSummary summary = run_matrix(config, resume);
+  EXPECT_EQ(summary.cells_computed, 1u);
+  EXPECT_EQ(summary.cells_failed, 0u);
+  EXPECT_EQ(json::parse(std::ifstream(failed))["status"], "ok");
+  EXPECT_TRUE(uncommitted_cells(config, root_ / "out").empty());
 }
 
 TEST_F(MatrixTest, ResumeComputesOnlyMissingCells) {
@@ -205,6 +225,18 @@ TEST_F(MatrixTest, ConfigurationErrorsNameTheJsonPath) {
   j = tiny_config();
   j["seedz"] = {1};
   EXPECT_NE(error_of(j).find("did you mean 'seeds'"), std::string::npos) << error_of(j);
+  // Duplicates would be counted as independent results or collide in the cell ids.
+  j = tiny_config();
+  j["seeds"] = {1, 2, 1};
+  EXPECT_NE(error_of(j).find("seeds[2]: seed 1 is given twice"), std::string::npos) << error_of(j);
+  j = tiny_config();
+  j["scenes"].push_back(j["scenes"][0]);
+  EXPECT_NE(error_of(j).find("scenes[1]: a second scene named 'furnace'"), std::string::npos)
+      << error_of(j);
+  j = tiny_config();
+  j["budgets"] = {{{"samples", 4}}, {{"seconds", 1}}, {{"samples", 4}}};
+  EXPECT_NE(error_of(j).find("budgets[2]: budget 4spp is given twice"), std::string::npos)
+      << error_of(j);
 }
 
 TEST(MatrixDerived, SlopeAndStudentT) {

@@ -1,21 +1,17 @@
 #include "algorithms/photon/photon_mapper.h"
 
-#include <chrono>
 #include <mutex>
 
 #include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/bsdf.h"
 #include "common/camera_samples.h"
+#include "common/stopwatch.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
 
 namespace {
-
-double seconds_since(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // Random streams under one seed: camera samples, global photons, caustic photons.
 constexpr uint64_t kCameraStream = 0, kGlobalStream = 1, kCausticStream = 2;
@@ -81,7 +77,7 @@ void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint
   check_photon_memory(global_count + caustic_count, has_specular
                                                         ? "photon: global_photons + caustic_photons"
                                                         : "photon: global_photons");
-  auto start = std::chrono::steady_clock::now();
+  Stopwatch stopwatch;
   const PhotonSource global_source(view, static_cast<uint64_t>(settings.integer("global_photons")));
   const PhotonSource caustic_source(view,
                                     static_cast<uint64_t>(settings.integer("caustic_photons")));
@@ -89,15 +85,15 @@ void PhotonMapper::prepare(const SceneView& view, const Settings& settings, uint
       view, global_source, {PhotonStorage::Global, max_bounces_, seed, 0, kGlobalStream});
   TracedPhotons caustic = trace_photons(
       view, caustic_source, {PhotonStorage::Caustic, max_bounces_, seed, 0, kCausticStream});
-  trace_seconds_ = seconds_since(start);
+  trace_seconds_ = stopwatch.seconds();
   global_emitted_ = global.emitted;
   caustic_emitted_ = caustic.emitted;
   photon_rays_ = global.rays + caustic.rays;
 
-  start = std::chrono::steady_clock::now();
+  stopwatch.restart();
   global_ = std::make_unique<PhotonMap>(std::move(global.photons));
   caustic_ = std::make_unique<PhotonMap>(std::move(caustic.photons));
-  build_seconds_ = seconds_since(start);
+  build_seconds_ = stopwatch.seconds();
 }
 
 Color PhotonMapper::final_gather(const VisiblePoint& vp, Sampler& sampler, NearestScratch& scratch,
