@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -23,6 +24,14 @@ struct AlgorithmInfo {
   // True when one pass adds exactly one camera sample per pixel: only such algorithms are
   // compared with each other at equal sample counts (docs/results-schema.md).
   bool pass_is_sample_per_pixel = false;
+  // A small budget for quick robustness renders (`gibench stress`, docs/stress.md): settings
+  // that replace the defaults and a pass count, sized so that every stress case against every
+  // algorithm fits in a few minutes on two cores, yet far above what a case's criterion needs
+  // to resolve its failure.
+  struct QuickBudget {
+    std::map<std::string, std::string> settings;
+    int passes = 64;
+  } stress_budget;
 };
 
 class Algorithm {

@@ -12,31 +12,13 @@
 
 namespace gibench {
 
-std::map<std::string, std::string> stress_settings(const std::string& algorithm) {
-  // Budgets sized so that every case against every algorithm fits in about three minutes on
-  // two cores; each is far above what the case's criterion needs to resolve its failure.
-  if (algorithm == "photon")
-    return {{"global_photons", "20000"}, {"caustic_photons", "20000"}, {"gather_rays", "4"}};
-  if (algorithm == "sppm") return {{"photons_per_pass", "5000"}};
-  if (algorithm == "radiosity") return {{"patches", "64"}};
-  return {};
-}
-
-int stress_passes(const std::string& algorithm) {
-  if (algorithm == "sppm") return 32;
-  if (algorithm == "radiosity") return 16;
-  if (algorithm == "whitted") return 16;
-  if (algorithm == "photon") return 16;
-  return 64;
-}
-
 namespace {
 
 // The stress settings of `algorithm` with `overrides` replacing single ones, checked first:
 // a bad value is an InputError before any Embree work.
 Settings resolved_stress_settings(const AlgorithmInfo& info,
                                   const std::map<std::string, std::string>& overrides) {
-  std::map<std::string, std::string> values = stress_settings(info.name);
+  std::map<std::string, std::string> values = info.stress_budget.settings;
   for (const auto& [key, value] : overrides) values[key] = value;
   return Settings::resolve(info.settings, values, info.name, "stress");
 }
@@ -86,9 +68,9 @@ StressRender stress_render(const Scene& scene, const std::string& algorithm, uin
   const SceneView view(scene);
   RenderSession session(view, entry.create(), 0);
   session.prepare(settings, seed);
-  session.run(
-      Budget::of_samples(static_cast<uint64_t>(passes > 0 ? passes : stress_passes(algorithm))),
-      CheckpointSchedule::final_only());
+  session.run(Budget::of_samples(
+                  static_cast<uint64_t>(passes > 0 ? passes : entry.info().stress_budget.passes)),
+              CheckpointSchedule::final_only());
   StressRender out;
   out.seconds = session.progress().total_seconds();
   out.stats = session.stats();

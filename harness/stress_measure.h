@@ -21,7 +21,8 @@ struct StressRender {
   double seconds = 0.0;  // prepare + render (RenderSession)
 };
 
-// Renders `scene` with `algorithm` at the pass count and settings of stress_settings(),
+// Renders `scene` with `algorithm` at the pass count and settings of its stress budget
+// (AlgorithmInfo::stress_budget),
 // `overrides` replacing single settings. A run with NaN/Inf samples throws runtime_error
 // (a failed case, never a masked one).
 StressRender stress_render(const Scene& scene, const std::string& algorithm, uint64_t seed,
@@ -45,10 +46,6 @@ class PreparedAlgorithm {
 
 // The scale-1 image of scenes/stress/scale-base.json, rendered once per algorithm and run.
 const Film& scale_base_film(const StressContext& context, const std::string& algorithm);
-
-// Small-budget settings and pass counts per algorithm (docs/stress.md lists them).
-std::map<std::string, std::string> stress_settings(const std::string& algorithm);
-int stress_passes(const std::string& algorithm);
 
 // Per-pixel two-sample Z-test (TESTING.md): z = (a − f·b) / sqrt(var_a/n_a + f²·var_b/n_b),
 // each per-sample variance floored at 1e-4·(scale)², Šidák-corrected α = 0.01 over every

@@ -48,6 +48,8 @@ AlgorithmInfo PhotonMapper::info() {
   };
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;
+  info.stress_budget = {
+      {{"global_photons", "20000"}, {"caustic_photons", "20000"}, {"gather_rays", "4"}}, 16};
   return info;
 }
 

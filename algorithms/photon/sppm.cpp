@@ -40,6 +40,7 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
                            "unlimited"),
   };
   info.pass_unit = "pass (visible points and a photon pass)";
+  info.stress_budget = {{{"photons_per_pass", "5000"}}, 32};
   return info;
 }
 

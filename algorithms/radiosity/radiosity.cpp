@@ -54,6 +54,7 @@ AlgorithmInfo Radiosity::info() {
                            "shadow rays per patch and point light"),
   };
   info.pass_unit = "solver pass (a batch of shots or one iteration) and sample per pixel";
+  info.stress_budget = {{{"patches", "64"}}, 16};
   return info;
 }
 

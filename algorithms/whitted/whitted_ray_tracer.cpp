@@ -52,6 +52,7 @@ AlgorithmInfo WhittedRayTracer::info() {
   };
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;
+  info.stress_budget.passes = 16;
   return info;
 }
 
