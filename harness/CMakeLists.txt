@@ -8,7 +8,9 @@ add_library(gibench_harness STATIC
   listing_commands.cpp
   matrix_command.cpp
   matrix_config.cpp
+  matrix_bias_variance.cpp
   matrix_derived.cpp
+  matrix_ranking.cpp
   matrix_runner.cpp
   reference_command.cpp
   reference_store.cpp

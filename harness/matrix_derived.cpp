@@ -7,6 +7,7 @@
 #include <set>
 
 #include "common/statistics.h"
+#include "harness/matrix_ranking.h"
 
 namespace gibench {
 
@@ -65,13 +66,27 @@ MeanAndInterval mean_with_interval(const std::vector<double>& values) {
   return out;
 }
 
-// Render time at which the checkpoints first reach `target` relMSE, interpolating log error
-// linearly in log time between the two checkpoints around it.
-double time_to_target(const json& checkpoints, double target) {
+// A checkpoint's cost: prepare + render (`total_seconds`; cells without it: the cell's
+// prepare time plus the checkpoint's render time).
+double checkpoint_seconds(const json& checkpoint, double prepare_seconds) {
+  const auto it = checkpoint.find("total_seconds");
+  if (it != checkpoint.end() && it->is_number()) return it->get<double>();
+  return prepare_seconds + checkpoint["render_seconds"].get<double>();
+}
+
+double cost_seconds(const json& cell) {
+  if (cell.contains("cost_seconds")) return cell["cost_seconds"].get<double>();
+  return cell.value("prepare_seconds", 0.0) + cell.value("render_seconds", 0.0);
+}
+
+// Prepare + render time at which the checkpoints first reach `target` relMSE, interpolating
+// log error linearly in log time between the two checkpoints around it.
+double time_to_target(const json& cell, double target) {
+  const double prepare = cell.value("prepare_seconds", 0.0);
   double previous_time = 0.0, previous_error = 0.0;
   bool have_previous = false;
-  for (const json& c : checkpoints) {
-    const double t = c["render_seconds"].get<double>();
+  for (const json& c : cell["checkpoints"]) {
+    const double t = checkpoint_seconds(c, prepare);
     const double e = c["metrics"]["rel_mse"].get<double>();
     if (e <= target) {
       if (!have_previous || !(previous_error > target) || t <= 0.0 || previous_time <= 0.0)
@@ -105,7 +120,8 @@ json machines_of(const std::vector<const json*>& cells) {
 
 }  // namespace
 
-json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<json>& cells) {
+json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<json>& cells,
+                               const MatrixImageLoader& load_image) {
   json per_scene = json::object();
   for (size_t s = 0; s < config.scenes.size(); ++s) {
     const std::string scene = config.scenes[s].stem().string();
@@ -118,49 +134,44 @@ json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<jso
     for (const json& cell : cells)
       if (cell["scene_index"] == s && cell["status"] == "ok") scene_cells.push_back(&cell);
     out["machines"] = machines_of(scene_cells);
+    // The scene's reference noise floor (one reference per scene; the largest, should cells
+    // of a merged run name different ones, so no tie is missed).
+    double noise_floor = 0.0;
+    for (const json* cell : scene_cells)
+      if (cell->contains("reference"))
+        noise_floor = std::max(noise_floor, (*cell)["reference"].value("noise_floor_rel_mse", 0.0));
     for (size_t b = 0; b < config.budgets.size(); ++b) {
       const Budget& budget = config.budgets[b];
-      std::vector<std::pair<double, std::string>> ranking;
+      std::vector<VariantCells> variants;
       std::vector<const json*> compared;
       for (const AlgorithmVariant& variant : config.variants) {
-        std::vector<double> errors;
-        for (const json& cell : cells)
-          if (cell["scene_index"] == s && cell["budget_index"] == b &&
-              cell["label"] == variant.label && cell["status"] == "ok") {
-            errors.push_back(cell["final_metrics"]["rel_mse"].get<double>());
-            compared.push_back(&cell);
-          }
-        if (errors.empty()) continue;
-        double mean = 0.0;
-        for (double e : errors) mean += e / static_cast<double>(errors.size());
-        ranking.emplace_back(mean, variant.label);
+        VariantCells group{variant.label, {}};
+        for (const json* cell : scene_cells)
+          if ((*cell)["budget_index"] == b && (*cell)["label"] == variant.label)
+            group.cells.push_back(cell);
+        compared.insert(compared.end(), group.cells.begin(), group.cells.end());
+        variants.push_back(std::move(group));
       }
-      std::sort(ranking.begin(), ranking.end());
-      json list = json::array();
-      for (const auto& [error, label] : ranking)
-        list.push_back({{"label", label}, {"mean_rel_mse", error}});
       out[budget.kind == Budget::Kind::Samples ? "equal_samples" : "equal_time"][budget.label()] =
-          list;
+          rank_at_budget(budget, variants, noise_floor, load_image);
       if (budget.kind == Budget::Kind::Seconds)
         out["equal_time_machines"][budget.label()] = machines_of(compared);
     }
     for (const AlgorithmVariant& variant : config.variants) {
-      // Per seed: the ok cell with the largest budget (most checkpoints) of this variant.
+      // Per seed: the ok cell with the largest cost (most checkpoints) of this variant.
       std::map<uint64_t, const json*> longest;
-      for (const json& cell : cells) {
-        if (cell["scene_index"] != s || cell["label"] != variant.label || cell["status"] != "ok")
-          continue;
-        const uint64_t seed = cell["seed"].get<uint64_t>();
-        const json*& best = longest[seed];
-        if (!best || cell["render_seconds"].get<double>() > (*best)["render_seconds"].get<double>())
-          best = &cell;
+      for (const json* cell : scene_cells) {
+        if ((*cell)["label"] != variant.label) continue;
+        const json*& best = longest[(*cell)["seed"].get<uint64_t>()];
+        if (!best || cost_seconds(*cell) > cost_seconds(*best)) best = cell;
       }
       if (longest.empty()) continue;
       std::vector<double> slopes, times;
       for (const auto& [seed, cell] : longest) {
+        const double prepare = cell->value("prepare_seconds", 0.0);
         std::vector<double> log_time, log_error;
         for (const json& c : (*cell)["checkpoints"]) {
-          const double t = c["render_seconds"].get<double>();
+          const double t = checkpoint_seconds(c, prepare);
           const double e = c["metrics"]["rel_mse"].get<double>();
           if (t > 0.0 && e > 0.0) {
             log_time.push_back(std::log(t));
@@ -171,7 +182,7 @@ json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<jso
           const double slope = least_squares_slope(log_time, log_error);
           if (std::isfinite(slope)) slopes.push_back(slope);
         }
-        const double t = time_to_target((*cell)["checkpoints"], config.target_rel_mse);
+        const double t = time_to_target(*cell, config.target_rel_mse);
         if (std::isfinite(t)) times.push_back(t);
       }
       const MeanAndInterval slope = mean_with_interval(slopes);
@@ -188,6 +199,10 @@ json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<jso
     per_scene[scene] = out;
   }
   return per_scene;
+}
+
+json derive_matrix_conclusions(const MatrixConfig& config, const std::vector<json>& cells) {
+  return derive_matrix_conclusions(config, cells, MatrixImageLoader());
 }
 
 }  // namespace gibench

@@ -26,9 +26,12 @@ add_library(gibench_reports STATIC
   html_escape.cpp
   report_data.cpp
   report_html.cpp
+  report_rankings.cpp
   report_robustness.cpp
+  report_summary.cpp
   report_tables.cpp
   report_writer.cpp
+  table_cells.cpp
   ${report_assets_header}
 )
 target_link_libraries(gibench_reports PUBLIC gibench_common PRIVATE gibench_warnings)

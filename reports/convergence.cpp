@@ -5,6 +5,8 @@
 #include <limits>
 #include <map>
 
+#include "common/reference_noise.h"
+
 namespace gibench {
 
 double log_log_slope(const std::vector<double>& x, const std::vector<double>& y) {
@@ -35,7 +37,9 @@ ConvergenceCurve convergence_curve(const std::vector<const ReportCell*>& cells_o
   for (const ReportCell* cell : cells_of_variant) {
     if (cell->status != "ok" || cell->checkpoints.empty()) continue;
     const ReportCell*& best = longest[cell->seed];
-    if (!best || cell->render_seconds > best->render_seconds) best = cell;
+    if (!best ||
+        cell->prepare_seconds + cell->render_seconds > best->prepare_seconds + best->render_seconds)
+      best = cell;
   }
   ConvergenceCurve curve;
   curve.seeds = longest.size();
@@ -53,16 +57,16 @@ ConvergenceCurve convergence_curve(const std::vector<const ReportCell*>& cells_o
     p.max_rel_mse = -std::numeric_limits<double>::infinity();
     const double n = static_cast<double>(checkpoints.size());
     for (const ReportCheckpoint* c : checkpoints) {
-      p.mean_render_seconds += c->render_seconds / n;
+      p.mean_total_seconds += c->total_seconds / n;
       p.mean_rel_mse += c->rel_mse / n;
       p.min_rel_mse = std::min(p.min_rel_mse, c->rel_mse);
       p.max_rel_mse = std::max(p.max_rel_mse, c->rel_mse);
     }
     const double floor = longest.begin()->second->noise_floor_rel_mse;
-    p.below_noise_floor = p.mean_rel_mse < floor;
+    p.below_noise_floor = within_reference_noise(p.mean_rel_mse, floor);
     curve.points.push_back(p);
     passes.push_back(static_cast<double>(count));
-    seconds.push_back(p.mean_render_seconds);
+    seconds.push_back(p.mean_total_seconds);
     errors.push_back(p.mean_rel_mse);
   }
   curve.slope_per_sample = log_log_slope(passes, errors);

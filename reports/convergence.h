@@ -13,23 +13,24 @@ namespace gibench {
 // One point of a convergence curve: the seeds' checkpoints at the same pass count.
 struct ConvergencePoint {
   uint64_t passes = 0;
-  double mean_render_seconds = 0.0;
+  double mean_total_seconds = 0.0;  // prepare + render (checkpoint total_seconds)
   double mean_rel_mse = 0.0, min_rel_mse = 0.0, max_rel_mse = 0.0;  // the band over seeds
-  bool below_noise_floor = false;  // the mean is below the reference's noise floor
+  bool below_noise_floor = false;  // the mean is within reference noise (reference_noise.h)
 };
 
 struct ConvergenceCurve {
   std::vector<ConvergencePoint> points;
   size_t seeds = 0;
-  // Least-squares slopes of log mean relMSE against log passes and against log render
-  // time over the points (NaN with fewer than 3 usable points). An unbiased Monte Carlo
+  // Least-squares slopes of log mean relMSE against log passes and against log prepare +
+  // render time over the points (NaN with fewer than 3 usable points). An unbiased Monte Carlo
   // estimator has slope −1; a biased one flattens towards 0.
   double slope_per_sample = 0.0, slope_per_second = 0.0;
 };
 
-// The curve of one scene and variant. Per seed it takes the ok cell with the longest render
-// time (the cell the harness's derived convergence_slope uses, so curve and derived slope
-// describe the same runs), then keeps the pass counts every seed has a checkpoint at.
+// The curve of one scene and variant. Per seed it takes the ok cell with the largest cost,
+// prepare + render (the cell the harness's derived convergence_slope uses, so curve and
+// derived slope describe the same runs), then keeps the pass counts every seed has a
+// checkpoint at.
 ConvergenceCurve convergence_curve(const std::vector<const ReportCell*>& cells_of_variant);
 
 // Least-squares slope of log y against log x over the pairs with x, y > 0; NaN when fewer

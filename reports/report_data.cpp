@@ -148,6 +148,15 @@ std::vector<const ReportCell*> ReportData::group(size_t scene, const std::string
   return out;
 }
 
+const json& ReportScene::conclusions_at(const ReportBudget& budget) const {
+  static const json absent;
+  const char* kind = budget.equal_time ? "equal_time" : "equal_samples";
+  const auto by_budget = derived.find(kind);
+  if (by_budget == derived.end() || !by_budget->is_object()) return absent;
+  const auto it = by_budget->find(budget.label);
+  return it != by_budget->end() && (it->is_object() || it->is_array()) ? *it : absent;
+}
+
 std::vector<const ReportCell*> ReportData::scene_cells(size_t scene) const {
   std::vector<const ReportCell*> out;
   for (size_t i : scenes[scene].cells) out.push_back(&cells[i]);

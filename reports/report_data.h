@@ -66,6 +66,11 @@ struct ReportScene {
   std::vector<size_t> cells;  // indices into ReportData::cells, in cell order
   ReportReference reference;
   nlohmann::json derived;  // results.json derived[key], an object (empty when absent)
+
+  // derived.equal_time[label] or derived.equal_samples[label]: the ranking object
+  // (docs/results-schema.md), an array in results derived before rankings were objects, or
+  // null when absent.
+  const nlohmann::json& conclusions_at(const ReportBudget& budget) const;
 };
 
 struct ReportData {

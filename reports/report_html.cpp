@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "common/metrics.h"
+#include "common/reference_noise.h"
 #include "reports/convergence.h"
 #include "reports/html_escape.h"
 #include "reports/report_assets.h"
@@ -32,6 +33,7 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
               {"width", images.width},
               {"height", images.height},
               {"noise_floor", scene.reference.noise_floor_rel_mse},
+              {"noise_tie_below", kReferenceNoiseFactor * scene.reference.noise_floor_rel_mse},
               {"problem", images.problem}};
   out["reference"] = {{"rgb", images.reference_rgb_half_base64},
                       {"variance", images.reference_variance_half_base64},
@@ -70,7 +72,7 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
     if (!curve.points.empty()) {
       json points = json::array();
       for (const ConvergencePoint& p : curve.points)
-        points.push_back({p.passes, p.mean_render_seconds, p.mean_rel_mse, p.min_rel_mse,
+        points.push_back({p.passes, p.mean_total_seconds, p.mean_rel_mse, p.min_rel_mse,
                           p.max_rel_mse, p.below_noise_floor});
       curves.push_back({{"variant", v},
                         {"seeds", curve.seeds},
@@ -123,6 +125,9 @@ std::string legend_html(const json& scene_data) {
            std::to_string(curve["seeds"].get<size_t>()) + " seeds)</span></li>";
   }
   out += "<li><span class=\"swatch floor\"></span>reference noise floor</li>";
+  out +=
+      "<li><span class=\"swatch tie\"></span>10× the noise floor: below it errors tie (hollow "
+      "points)</li>";
   return out + "</ul>";
 }
 
@@ -139,8 +144,10 @@ std::string scene_section(const ReportData& data, size_t s, const json& scene_da
       "report-files/ and cells/.</p></noscript>";
   out += "<h3>Convergence and speed–accuracy</h3><div class=\"plots\">";
   const char* plots[][2] = {
-      {"samples", "relMSE against samples per pixel (log–log); band: min–max over seeds"},
-      {"time", "relMSE against render time (log–log); band: min–max over seeds"},
+      {"samples",
+       "relMSE against passes (log–log; a pass is one sample per pixel only for path, Whitted "
+       "and photon mapping); band: min–max over seeds"},
+      {"time", "relMSE against prepare + render time (log–log); band: min–max over seeds"},
       {"speed",
        "Speed–accuracy: prepare + render time against final relMSE, one point per variant and "
        "budget (mean over seeds); ringed points form the Pareto front"}};

@@ -6,18 +6,18 @@
 #include <string>
 
 #include "reports/report_data.h"
+#include "reports/table_cells.h"
 
 namespace gibench {
 
-// Numbers as the tables print them: 3 significant digits; "—" for a missing value.
-std::string format_number(double value);
-std::string format_seconds(double seconds);
-std::string format_bytes(double bytes);
+// Every table is followed by a one-line statement of its rule (<p class="rule">).
 
-// Per scene: equal-time and equal-sample rankings (derived), with errors below the
-// reference's noise floor marked.
+// Per scene: one equal-time and one equal-sample ranking per budget (derived, the rules of
+// harness/matrix_ranking.h), with the variants listed but not ranked below each
+// (report_rankings.cpp).
 std::string ranking_tables(const ReportData& data, size_t scene);
-// Per scene: time to the target relMSE and the convergence slope (derived).
+// Per scene: time to the target relMSE and the convergence slope (derived), in prepare +
+// render seconds.
 std::string time_to_target_table(const ReportData& data, size_t scene);
 // Per scene: one row per variant and budget: status counts, passes, prepare and render
 // time, rays, memory, NaN/Inf samples, final relMSE over seeds.
@@ -27,7 +27,8 @@ std::string unfinished_cells_table(const ReportData& data, size_t scene);
 // Per scene: the reference's provenance and noise floor.
 std::string reference_table(const ReportData& data, size_t scene);
 
-// The whole matrix: status counts, the best variant per scene and budget, mean ranks.
+// The whole matrix: status counts, the winner per scene and budget (a real win or the tie),
+// each variant's mean rank per budget (report_summary.cpp).
 std::string summary_tables(const ReportData& data);
 // Machine context and code version.
 std::string machine_table(const ReportData& data);

@@ -52,6 +52,8 @@ add_test(NAME slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_test.sh
 set_tests_properties(slurm PROPERTIES TIMEOUT 600 SKIP_RETURN_CODE 77 LABELS slurm RUN_SERIAL TRUE)
 gibench_add_test(test_report test_report.cpp)
 target_link_libraries(test_report PRIVATE gibench_reports gibench_harness)
+gibench_add_test(test_report_tables test_report_tables.cpp)
+target_link_libraries(test_report_tables PRIVATE gibench_reports)
 
 # The report's page in a real browser (Debian's chromium; skipped, exit 77, without it).
 add_test(NAME browser_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh

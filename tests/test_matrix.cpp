@@ -3,9 +3,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <fstream>
+#include <map>
+#include <stdexcept>
 
 #include "common/input_error.h"
+#include "harness/matrix_bias_variance.h"
 #include "harness/matrix_derived.h"
 #include "harness/matrix_runner.h"
 
@@ -83,12 +87,28 @@ TEST_F(MatrixTest, TinyMatrixEndToEnd) {
   }
   // The direct-light variant is biased on the furnace (L = 1.5 instead of 2): it ranks last
   // at equal samples, and its error does not fall with time.
-  const json& ranking = r["derived"]["furnace"]["equal_samples"]["4spp"];
+  const json& ranking = r["derived"]["furnace"]["equal_samples"]["4spp"]["ranking"];
   ASSERT_EQ(ranking.size(), 2u);
   EXPECT_EQ(ranking[0]["label"], "path");
   EXPECT_EQ(ranking[1]["label"], "path-direct");
   EXPECT_TRUE(r["machine"].contains("cpu"));
   EXPECT_TRUE(r["machine"]["libraries"].contains("embree"));
+
+  // With the output folder's images, the bias/variance split shows path-direct's error as
+  // bias (its images agree with each other, not with the reference) and path's as variance.
+  const std::vector<json> cells(r["cells"].begin(), r["cells"].end());
+  const json split = derive_matrix_conclusions(config, cells, exr_image_loader(root_ / "out"));
+  for (const json& entry : split["furnace"]["equal_samples"]["4spp"]["ranking"]) {
+    const json& bv = entry["bias_variance"];
+    ASSERT_TRUE(bv["bias_squared"].is_number()) << bv.dump();
+    EXPECT_EQ(bv["seeds"], 2);
+    EXPECT_NEAR(bv["bias_squared"].get<double>() + bv["variance"].get<double>(),
+                bv["mean_mse"].get<double>(), 1e-12);
+    if (entry["label"] == "path-direct")
+      EXPECT_GT(bv["bias_squared"].get<double>(), 10.0 * bv["variance"].get<double>()) << bv;
+    else
+      EXPECT_LT(std::abs(bv["bias_squared"].get<double>()), bv["variance"].get<double>()) << bv;
+  }
 }
 
 TEST_F(MatrixTest, UnmodelableSceneGivesNotApplicableCells) {
@@ -237,6 +257,329 @@ TEST_F(MatrixTest, ConfigurationErrorsNameTheJsonPath) {
   j["budgets"] = {{{"samples", 4}}, {{"seconds", 1}}, {{"samples", 4}}};
   EXPECT_NE(error_of(j).find("budgets[2]: budget 4spp is given twice"), std::string::npos)
       << error_of(j);
+}
+
+// Synthetic cell records for the derived conclusions (docs/results-schema.md): scene 0 of a
+// configuration with a sample budget (index 0, "4spp") and a time budget (index 1, "0.5s").
+class DerivedTest : public ::testing::Test {
+ protected:
+  static MatrixConfig config(const std::vector<std::string>& labels) {
+    json variants = json::array();
+    for (const std::string& label : labels)
+      variants.push_back({{"name", "path"}, {"label", label}});
+    const json j = {{"format", 1},
+                    {"scenes", {"furnace.json"}},
+                    {"algorithms", variants},
+                    {"budgets", {{{"samples", 4}}, {{"seconds", 0.5}}}},
+                    {"seeds", {1, 2}},
+                    {"target_rel_mse", 0.01}};
+    return parse_matrix_config(j, "test", GIBENCH_SCENES_DIR);
+  }
+
+  // An ok cell whose error at its budget is `rel_mse`, measured exactly (sample budget) or
+  // within the 5% tolerance (time budget); one sample per pixel per pass.
+  static json cell(const std::string& label, size_t budget, uint64_t seed, double rel_mse) {
+    const json metrics = {{"rel_mse", rel_mse},
+                          {"rel_mse_trimmed", 0.5 * rel_mse},
+                          {"mape", 2.0 * rel_mse},
+                          {"ssim", 0.9}};
+    const bool samples = budget == 0;
+    const double cost = samples ? 0.2 : 0.51;
+    const std::string id =
+        "furnace__" + label + "__" + std::to_string(budget) + "__seed" + std::to_string(seed);
+    return {{"id", id},
+            {"scene_index", 0},
+            {"budget_index", budget},
+            {"label", label},
+            {"seed", seed},
+            {"status", "ok"},
+            {"prepare_seconds", 0.01},
+            {"render_seconds", cost - 0.01},
+            {"cost_seconds", cost},
+            {"passes", 4},
+            {"pass_unit", "sample per pixel"},
+            {"pass_is_sample_per_pixel", true},
+            {"checkpoints",
+             {{{"passes", 4},
+               {"render_seconds", cost - 0.01},
+               {"total_seconds", cost},
+               {"metrics", metrics}}}},
+            {"final_metrics", metrics},
+            {"budget_outcome",
+             samples ? json{{"kind", "samples"}, {"status", "exact"}, {"cost_seconds", cost}}
+                     : json{{"kind", "seconds"},
+                            {"status", "within_tolerance"},
+                            {"tolerance", 0.05},
+                            {"budget_seconds", 0.5},
+                            {"cost_seconds", cost},
+                            {"ratio", cost / 0.5},
+                            {"minimum_cost_seconds", 0.05}}},
+            {"at_budget",
+             {{"method", "final"}, {"seconds", cost}, {"passes", 4}, {"metrics", metrics}}},
+            {"reference", {{"folder", "/references/furnace"}, {"noise_floor_rel_mse", 0.0}}},
+            {"images", {{"exr", "cells/" + id + "/image.exr"}}}};
+  }
+
+  // Two seeds of `label` at `budget` with the given errors.
+  void add(const std::string& label, size_t budget, double seed1, double seed2) {
+    cells_.push_back(cell(label, budget, 1, seed1));
+    cells_.push_back(cell(label, budget, 2, seed2));
+  }
+  void set_noise_floor(double floor) {
+    for (json& c : cells_) c["reference"]["noise_floor_rel_mse"] = floor;
+  }
+  json derive(const std::vector<std::string>& labels, const MatrixImageLoader& load = {}) const {
+    return derive_matrix_conclusions(config(labels), cells_, load)["furnace"];
+  }
+  static std::vector<std::string> labels_of(const json& entries) {
+    std::vector<std::string> out;
+    for (const json& e : entries) out.push_back(e["label"]);
+    return out;
+  }
+
+  std::vector<json> cells_;
+};
+
+// An error below 10× the reference's noise floor is not a win: it joins the tie within
+// reference noise (unranked, listed first); the same error against a floor of 0 (a closed
+// form) wins, and one at 10× the floor is a measured win too.
+TEST_F(DerivedTest, ErrorWithinTenTimesTheNoiseFloorTiesInsteadOfWinning) {
+  add("a", 0, 0.005, 0.006);
+  add("b", 0, 0.05, 0.06);
+  add("c", 0, 0.2, 0.21);
+  set_noise_floor(0.001);  // a is above the floor itself, but below 10× it
+  json ranking = derive({"a", "b", "c"})["equal_samples"]["4spp"];
+  EXPECT_DOUBLE_EQ(ranking["tie_below_rel_mse"].get<double>(), 0.01);
+  EXPECT_EQ(labels_of(ranking["ranking"]), (std::vector<std::string>{"a", "b", "c"}));
+  EXPECT_EQ(ranking["ranking"][0]["standing"], "tie_within_reference_noise");
+  EXPECT_TRUE(ranking["ranking"][0]["rank"].is_null());
+  EXPECT_EQ(ranking["ranking"][1]["rank"], 1);
+  EXPECT_EQ(ranking["winner"], json({{"kind", "tie_within_reference_noise"}, {"labels", {"a"}}}));
+
+  set_noise_floor(0.0);
+  ranking = derive({"a", "b", "c"})["equal_samples"]["4spp"];
+  EXPECT_EQ(ranking["ranking"][0]["rank"], 1);
+  EXPECT_EQ(ranking["winner"], json({{"kind", "win"}, {"labels", {"a"}}}));
+  set_noise_floor(0.0005);  // 10× = 0.005: a's mean 0.0055 is measured
+  EXPECT_EQ(derive({"a", "b", "c"})["equal_samples"]["4spp"]["winner"]["kind"], "win");
+}
+
+// At a sample budget a variant whose pass is not one sample per pixel (SPPM's photon pass)
+// is listed with its numbers but not ranked, though its error is the lowest; at a time
+// budget it is ranked. Old records without the flag fall back on their pass unit.
+TEST_F(DerivedTest, OnlySamplePerPixelPassesAreRankedAtEqualSamples) {
+  add("path", 0, 0.1, 0.11);
+  add("sppm", 0, 0.01, 0.011);
+  add("path", 1, 0.1, 0.11);
+  add("sppm", 1, 0.01, 0.011);
+  for (json& c : cells_)
+    if (c["label"] == "sppm") {
+      c["pass_unit"] = "photon pass";
+      c["pass_is_sample_per_pixel"] = false;
+    }
+  json derived = derive({"path", "sppm"});
+  const json& samples = derived["equal_samples"]["4spp"];
+  EXPECT_EQ(labels_of(samples["ranking"]), std::vector<std::string>{"path"});
+  EXPECT_EQ(samples["winner"], json({{"kind", "only_variant_ranked"}, {"labels", {"path"}}}));
+  ASSERT_EQ(samples["not_ranked"].size(), 1u);
+  EXPECT_EQ(samples["not_ranked"][0]["label"], "sppm");
+  EXPECT_EQ(samples["not_ranked"][0]["not_ranked_because"], "pass_is_not_sample_per_pixel");
+  EXPECT_EQ(samples["not_ranked"][0]["pass_unit"], "photon pass");
+  EXPECT_DOUBLE_EQ(samples["not_ranked"][0]["mean_rel_mse"].get<double>(), 0.0105);
+  const json& time = derived["equal_time"]["0.5s"];
+  EXPECT_EQ(labels_of(time["ranking"]), (std::vector<std::string>{"sppm", "path"}));
+  EXPECT_TRUE(time["not_ranked"].empty());
+
+  for (json& c : cells_) c.erase("pass_is_sample_per_pixel");
+  EXPECT_EQ(labels_of(derive({"path", "sppm"})["equal_samples"]["4spp"]["not_ranked"]),
+            std::vector<std::string>{"sppm"});
+}
+
+// Adjacent variants whose per-seed relMSE ranges overlap share a rank ("overlapping"); once
+// the ranges are apart the second takes its own rank; with one seed nothing is separated.
+TEST_F(DerivedTest, OverlappingSeedRangesShareARank) {
+  add("a", 0, 0.10, 0.30);
+  add("b", 0, 0.20, 0.40);
+  add("c", 0, 0.50, 0.60);
+  json ranking = derive({"a", "b", "c"})["equal_samples"]["4spp"];
+  EXPECT_EQ(ranking["ranking"][1]["rank"], 1);
+  EXPECT_EQ(ranking["ranking"][1]["separation_from_previous"], "overlapping");
+  EXPECT_EQ(ranking["ranking"][2]["rank"], 3);
+  EXPECT_EQ(ranking["ranking"][2]["separation_from_previous"], "separated");
+  EXPECT_EQ(ranking["winner"], json({{"kind", "not_separated"}, {"labels", {"a", "b"}}}));
+
+  cells_[2]["final_metrics"]["rel_mse"] = cells_[2]["at_budget"]["metrics"]["rel_mse"] = 0.31;
+  ranking = derive({"a", "b", "c"})["equal_samples"]["4spp"];
+  EXPECT_EQ(ranking["ranking"][1]["rank"], 2);
+  EXPECT_EQ(ranking["ranking"][1]["separation_from_previous"], "separated");
+  EXPECT_EQ(ranking["winner"], json({{"kind", "win"}, {"labels", {"a"}}}));
+
+  std::vector<json> first_seeds;
+  for (const json& c : cells_)
+    if (c["seed"] == 1) first_seeds.push_back(c);
+  cells_ = first_seeds;
+  ranking = derive({"a", "b", "c"})["equal_samples"]["4spp"];
+  EXPECT_EQ(ranking["ranking"][1]["separation_from_previous"], "one_seed");
+  EXPECT_EQ(ranking["ranking"][2]["rank"], 1);
+  EXPECT_EQ(ranking["ranking"][2]["bias_variance"]["problem"],
+            "one seed: bias and variance cannot be told apart");
+}
+
+// A cell that cannot fit the time budget (at_budget null) is listed with its minimum cost
+// and never ranked, even with the lowest final error, also when only one seed overshoots.
+TEST_F(DerivedTest, CellsThatCannotFitTheTimeBudgetAreListedNotRanked) {
+  add("fast", 1, 0.1, 0.11);
+  add("slow", 1, 0.001, 0.001);
+  for (json& c : cells_)
+    if (c["label"] == "slow") {
+      c["at_budget"] = nullptr;
+      c["budget_outcome"]["status"] = "over_budget";
+      c["budget_outcome"]["minimum_cost_seconds"] = c["seed"] == 1 ? 0.91 : 0.95;
+      c["cost_seconds"] = 1.2;
+    }
+  json time = derive({"fast", "slow"})["equal_time"]["0.5s"];
+  EXPECT_EQ(labels_of(time["ranking"]), std::vector<std::string>{"fast"});
+  ASSERT_EQ(time["not_ranked"].size(), 1u);
+  const json& slow = time["not_ranked"][0];
+  EXPECT_EQ(slow["not_ranked_because"], "over_budget");
+  EXPECT_EQ(slow["over_budget_seeds"], 2);
+  EXPECT_EQ(slow["minimum_cost_seconds"], json({{"min", 0.91}, {"max", 0.95}}));
+  EXPECT_EQ(slow["errors_at"], "final");
+  EXPECT_DOUBLE_EQ(slow["cost_seconds"]["mean"].get<double>(), 1.2);
+
+  cells_[3] = cell("slow", 1, 2, 0.001);  // seed 2 fits: seed 1 still keeps it out
+  time = derive({"fast", "slow"})["equal_time"]["0.5s"];
+  EXPECT_EQ(labels_of(time["ranking"]), std::vector<std::string>{"fast"});
+  EXPECT_EQ(time["not_ranked"][0]["over_budget_seeds"], 1);
+  EXPECT_EQ(time["not_ranked"][0]["seeds"], 2);
+}
+
+// Equal time compares at_budget.metrics, the error at exactly the budget: a run that
+// overshot the budget and reached a lower final error is ranked by its interpolated error.
+// Trimmed relMSE and MAPE sit beside relMSE; cost and passes are the run's own.
+TEST_F(DerivedTest, EqualTimeComparesTheErrorAtTheBudgetNotTheFinalOne) {
+  add("overshoot", 1, 0.02, 0.02);
+  add("steady", 1, 0.1, 0.12);
+  for (json& c : cells_)
+    if (c["label"] == "overshoot") {
+      c["budget_outcome"]["status"] = "interpolated";
+      c["cost_seconds"] = c["seed"] == 1 ? 0.8 : 0.9;
+      c["passes"] = 8;
+      c["at_budget"] = {{"method", "interpolated"},
+                        {"seconds", 0.5},
+                        {"passes", 5.5},
+                        {"metrics", {{"rel_mse", 0.3}, {"rel_mse_trimmed", 0.2}, {"mape", 0.4}}}};
+    }
+  const json time = derive({"overshoot", "steady"})["equal_time"]["0.5s"];
+  EXPECT_EQ(labels_of(time["ranking"]), (std::vector<std::string>{"steady", "overshoot"}));
+  const json& overshoot = time["ranking"][1];
+  EXPECT_DOUBLE_EQ(overshoot["mean_rel_mse"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(overshoot["mean_rel_mse_trimmed"].get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(overshoot["mean_mape"].get<double>(), 0.4);
+  EXPECT_EQ(overshoot["at_budget"]["interpolated_seeds"], 2);
+  EXPECT_DOUBLE_EQ(overshoot["at_budget"]["passes"]["mean"].get<double>(), 5.5);
+  EXPECT_DOUBLE_EQ(overshoot["at_budget"]["mean_seconds"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(overshoot["cost_seconds"]["mean"].get<double>(), 0.85);
+  EXPECT_EQ(overshoot["cost_seconds"]["min"], 0.8);
+  EXPECT_EQ(overshoot["cost_seconds"]["max"], 0.9);
+  EXPECT_EQ(overshoot["passes"]["mean"], 8.0);
+  const json& steady = time["ranking"][0];
+  EXPECT_EQ(steady["at_budget"]["within_tolerance_seeds"], 2);
+  EXPECT_DOUBLE_EQ(steady["mean_rel_mse_trimmed"].get<double>(), 0.055);
+  EXPECT_DOUBLE_EQ(steady["mean_mape"].get<double>(), 0.22);
+}
+
+// Records written before budget outcomes existed (no cost_seconds, at_budget,
+// budget_outcome, pass_is_sample_per_pixel) still rank: final errors, cost = prepare +
+// render, and at a time budget the outcome is counted as not recorded.
+TEST_F(DerivedTest, OlderRecordsWithoutBudgetOutcomesStillRank) {
+  add("a", 0, 0.1, 0.11);
+  add("a", 1, 0.2, 0.21);
+  add("b", 1, 0.3, 0.31);
+  for (json& c : cells_)
+    for (const char* key :
+         {"cost_seconds", "at_budget", "budget_outcome", "pass_is_sample_per_pixel"})
+      c.erase(key);
+  const json derived = derive({"a", "b"});
+  EXPECT_EQ(labels_of(derived["equal_samples"]["4spp"]["ranking"]), std::vector<std::string>{"a"});
+  EXPECT_EQ(derived["equal_samples"]["4spp"]["ranking"][0]["at_budget"]["exact_seeds"], 2);
+  const json& time = derived["equal_time"]["0.5s"];
+  EXPECT_EQ(labels_of(time["ranking"]), (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(time["ranking"][0]["at_budget"]["not_recorded_seeds"], 2);
+  EXPECT_DOUBLE_EQ(time["ranking"][0]["cost_seconds"]["mean"].get<double>(), 0.51);
+}
+
+// The bias/variance split over the seeds' final images: a smooth but biased variant (both
+// seeds 20% too bright) has all of its MSE as bias² though it ranks first; a noisy unbiased
+// one has it as variance. Unreadable images and a missing loader say why there is no split.
+TEST_F(DerivedTest, BiasVarianceSplitShowsABiasedButSmoothImageAsBiased) {
+  add("biased", 0, 0.04, 0.04);
+  add("noisy", 0, 0.09, 0.09);
+  RgbImage reference(4, 4), bright(4, 4), high(4, 4), low(4, 4);
+  for (size_t i = 0; i < reference.pixels.size(); ++i) {
+    reference.pixels[i] = dvec3(1.0);
+    bright.pixels[i] = dvec3(1.2);
+    high.pixels[i] = dvec3(i % 2 ? 1.3 : 0.7);
+    low.pixels[i] = dvec3(i % 2 ? 0.7 : 1.3);
+  }
+  std::map<std::string, RgbImage> files = {{"/references/furnace/reference.exr", reference},
+                                           {"cells/furnace__biased__0__seed1/image.exr", bright},
+                                           {"cells/furnace__biased__0__seed2/image.exr", bright},
+                                           {"cells/furnace__noisy__0__seed1/image.exr", high},
+                                           {"cells/furnace__noisy__0__seed2/image.exr", low}};
+  const MatrixImageLoader load = [&](const fs::path& file) {
+    const auto it = files.find(file.string());
+    if (it == files.end()) throw std::runtime_error("no such file");
+    return it->second;
+  };
+  json ranking = derive({"biased", "noisy"}, load)["equal_samples"]["4spp"]["ranking"];
+  ASSERT_EQ(labels_of(ranking), (std::vector<std::string>{"biased", "noisy"}));
+  const json& biased = ranking[0]["bias_variance"];
+  EXPECT_NEAR(biased["bias_squared"].get<double>(), 0.04, 1e-12);
+  EXPECT_NEAR(biased["variance"].get<double>(), 0.0, 1e-12);
+  EXPECT_NEAR(biased["mean_mse"].get<double>(), 0.04, 1e-12);
+  const json& noisy = ranking[1]["bias_variance"];
+  EXPECT_NEAR(noisy["variance"].get<double>(), 0.18, 1e-12);       // (0.3² + 0.3²) / (2 − 1)
+  EXPECT_NEAR(noisy["bias_squared"].get<double>(), -0.09, 1e-12);  // 0 − variance / 2
+  EXPECT_NEAR(noisy["mean_mse"].get<double>(), 0.09, 1e-12);
+
+  files.erase("cells/furnace__noisy__0__seed2/image.exr");
+  ranking = derive({"biased", "noisy"}, load)["equal_samples"]["4spp"]["ranking"];
+  EXPECT_TRUE(ranking[1]["bias_variance"]["bias_squared"].is_null());
+  EXPECT_EQ(ranking[1]["bias_variance"]["problem"],
+            "cannot read cells/furnace__noisy__0__seed2/image.exr: no such file");
+  EXPECT_TRUE(ranking[0]["bias_variance"]["bias_squared"].is_number());
+  EXPECT_EQ(derive({"biased",
+                    "noisy"})["equal_samples"]["4spp"]["ranking"][0]["bias_variance"]["problem"],
+            "the derive step was given no images");
+}
+
+// Time to target and the convergence slope are in prepare + render seconds (checkpoint
+// total_seconds), not render seconds alone.
+TEST_F(DerivedTest, TimeToTargetAndSlopeCountPrepareAndRender) {
+  json c = cell("a", 1, 1, 0.005);
+  c["prepare_seconds"] = 1.0;
+  c["cost_seconds"] = 1.4;
+  c["checkpoints"] = json::array();
+  const double render[] = {0.1, 0.2, 0.4}, error[] = {0.04, 0.02, 0.005};
+  std::vector<double> log_total, log_error;
+  for (int i = 0; i < 3; ++i) {
+    c["checkpoints"].push_back({{"passes", 1 << i},
+                                {"render_seconds", render[i]},
+                                {"total_seconds", 1.0 + render[i]},
+                                {"metrics", {{"rel_mse", error[i]}}}});
+    log_total.push_back(std::log(1.0 + render[i]));
+    log_error.push_back(std::log(error[i]));
+  }
+  cells_ = {c};
+  const json derived = derive({"a"});
+  // 0.01 lies halfway (in log error) between 0.02 at 1.2 s and 0.005 at 1.4 s.
+  EXPECT_NEAR(derived["time_to_target"]["a"]["mean_seconds"].get<double>(), std::sqrt(1.2 * 1.4),
+              1e-12);
+  EXPECT_NEAR(derived["convergence_slope"]["a"]["mean"].get<double>(),
+              least_squares_slope(log_total, log_error), 1e-12);
+  // Against render seconds alone the slope would be −1.5.
+  EXPECT_LT(derived["convergence_slope"]["a"]["mean"].get<double>(), -5.0);
 }
 
 TEST(MatrixDerived, SlopeAndStudentT) {

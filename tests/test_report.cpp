@@ -18,20 +18,14 @@
 #include "reports/report_robustness.h"
 #include "reports/report_tables.h"
 #include "reports/report_writer.h"
+#include "tests/report_test_data.h"
 
 namespace gibench {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-constexpr const char* kInjection = "<script>alert(1)</script>";
-
-size_t count_of(const std::string& text, const std::string& needle) {
-  size_t n = 0;
-  for (size_t at = text.find(needle); at != std::string::npos; at = text.find(needle, at + 1)) ++n;
-  return n;
-}
+using namespace report_test;
 
 TEST(HtmlEscape, EscapesTheFiveSpecialCharacters) {
   EXPECT_EQ(escape_html(kInjection), "&lt;script&gt;alert(1)&lt;/script&gt;");
@@ -162,12 +156,27 @@ TEST(Convergence, CurveTakesEachSeedsLongestCellAndBandsOverSeeds) {
   EXPECT_DOUBLE_EQ(curve.points[0].mean_rel_mse, 1.0);
   EXPECT_DOUBLE_EQ(curve.points[0].min_rel_mse, 0.8);
   EXPECT_DOUBLE_EQ(curve.points[0].max_rel_mse, 1.2);
-  EXPECT_NEAR(curve.points[1].mean_render_seconds, 0.3, 1e-12);
+  EXPECT_NEAR(curve.points[1].mean_total_seconds, 0.3, 1e-12);
   EXPECT_NEAR(curve.slope_per_sample, -1.0, 1e-12);
   EXPECT_NEAR(curve.slope_per_second, -1.0, 1e-12);
   EXPECT_FALSE(curve.points[2].below_noise_floor);
-  const ReportCell floor = ok_cell(1, 0, {{1, 0.5}, {2, 0.001}}, 0.1);
+  // Hollow within 10× the noise floor (0.002): 0.01 is above the floor but not measured.
+  const ReportCell floor = ok_cell(1, 0, {{1, 0.5}, {2, 0.01}, {4, 0.03}}, 0.1);
   EXPECT_TRUE(convergence_curve({&floor}).points[1].below_noise_floor);
+  EXPECT_FALSE(convergence_curve({&floor}).points[2].below_noise_floor);
+}
+
+// The time axis is prepare + render (checkpoint total_seconds), and each seed's curve comes
+// from its costliest cell, prepare included.
+TEST(Convergence, TimeAxisCountsPrepareAndRender) {
+  ReportCell cheap_prepare = ok_cell(1, 0, {{1, 0.8}, {2, 0.4}}, 0.2);
+  ReportCell costly_prepare = ok_cell(1, 1, {{1, 0.6}, {2, 0.3}, {4, 0.15}}, 0.1);
+  costly_prepare.prepare_seconds = 1.0;
+  for (ReportCheckpoint& c : costly_prepare.checkpoints) c.total_seconds += 1.0;
+  const ConvergenceCurve curve = convergence_curve({&cheap_prepare, &costly_prepare});
+  ASSERT_EQ(curve.points.size(), 3u);  // the costlier cell, though it renders for less time
+  EXPECT_NEAR(curve.points[0].mean_total_seconds, 1.1, 1e-12);
+  EXPECT_NEAR(curve.points[2].mean_total_seconds, 1.4, 1e-12);
 }
 
 TEST(Convergence, ParetoFrontKeepsTheUndominated) {
@@ -288,47 +297,6 @@ TEST_F(ReportFolderTest, MinimalResultsLoadWithTheReferenceMissingNoted) {
   EXPECT_EQ(html.find("cannot model <b>"), std::string::npos);
 }
 
-TEST(ReportTables, NumberFormats) {
-  EXPECT_EQ(format_number(0.012345), "0.0123");
-  EXPECT_EQ(format_number(std::nan("")), "—");
-  EXPECT_EQ(format_seconds(2.5e-6), "2.5 µs");
-  EXPECT_EQ(format_seconds(0.0315), "31.5 ms");
-  EXPECT_EQ(format_seconds(12.0), "12 s");
-  EXPECT_EQ(format_bytes(512), "512 B");
-  EXPECT_EQ(format_bytes(3.5 * 1024 * 1024), "3.5 MiB");
-}
-
-// Rankings follow `derived`, and an error below the reference's noise floor is marked as
-// such; a variant that never ran shows its reason in the cost table.
-TEST(ReportTables, RankingsMarkTheNoiseFloorAndCostsNameReasons) {
-  ReportData data;
-  data.budgets = {{"1s", true, {{"seconds", 1}}}};
-  data.variants = {"fast", "slow", "never"};
-  ReportScene scene;
-  scene.reference.noise_floor_rel_mse = 0.01;
-  scene.derived = {{"equal_time",
-                    {{"1s",
-                      {{{"label", "fast"}, {"mean_rel_mse", 0.005}},
-                       {{"label", "slow"}, {"mean_rel_mse", 0.2}}}}}}};
-  scene.cells = {0};
-  data.scenes.push_back(scene);
-  ReportCell never;
-  never.label = "never";
-  never.status = "not_applicable";
-  never.reason = "'never' cannot model area_light";
-  data.cells = {never};
-  const std::string rankings = ranking_tables(data, 0);
-  EXPECT_NE(rankings.find("Equal time: 1s"), std::string::npos);
-  const size_t fast = rankings.find("fast"), slow = rankings.find("slow");
-  ASSERT_NE(fast, std::string::npos);
-  EXPECT_LT(fast, slow);
-  EXPECT_EQ(count_of(rankings, "≤ floor"), 1u);  // 0.005 < 0.01; 0.2 is not
-  const std::string costs = cost_table(data, 0);
-  EXPECT_NE(costs.find("not applicable: &#39;never&#39; cannot model area_light"),
-            std::string::npos);
-  EXPECT_NE(unfinished_cells_table(data, 0).find("cannot model area_light"), std::string::npos);
-}
-
 // Every string that comes from a results file (matrix name, scene name, labels, settings,
 // reasons, machine strings) is escaped; the page has exactly its own two script elements and
 // no external URL.
@@ -349,7 +317,14 @@ TEST(ReportHtml, EveryResultsStringIsEscaped) {
   scene.reference.found = true;
   scene.reference.provenance = {
       {"algorithm", {{"name", kInjection}, {"settings", {{"k", kInjection}}}}}};
-  scene.derived = {{"equal_samples", {{"4spp", {{{"label", kInjection}, {"mean_rel_mse", 0.1}}}}}}};
+  json listed = ranked(kInjection, nullptr, 0.1, 0.1, 0.1);
+  listed["not_ranked_because"] = "pass_is_not_sample_per_pixel";
+  listed["pass_unit"] = kInjection;
+  listed["bias_variance"] = {{"seeds", 2}, {"problem", kInjection}};
+  scene.derived = {
+      {"equal_samples",
+       {{"4spp", conclusions("samples", 4, 0.0, {ranked(kInjection, 1, 0.1, 0.1, 0.1)}, {listed},
+                             {{"kind", "win"}, {"labels", {kInjection}}})}}}};
   scene.cells = {0, 1};
   data.scenes.push_back(scene);
   ReportCell ok = ok_cell(1, 0, {{1, 0.2}, {2, 0.1}, {4, 0.05}}, 0.01);
@@ -420,26 +395,6 @@ TEST_F(ReportFolderTest, ReportOfATinyMatrixLinksExistingFiles) {
     EXPECT_EQ(html.find("http://"), std::string::npos);
     EXPECT_EQ(html.find("https://"), std::string::npos);
   }
-}
-
-// An equal-time ranking whose cells ran on different CPU models says that its times are not
-// comparable, naming the models; one from a single model does not.
-TEST(ReportTables, EqualTimeRankingFlagsMixedCpuModels) {
-  ReportData data;
-  data.budgets = {{"1s", true, {{"seconds", 1}}}, {"4spp", false, {{"samples", 4}}}};
-  data.variants = {"a"};
-  ReportScene scene;
-  scene.derived = {
-      {"equal_time", {{"1s", {{{"label", "a"}, {"mean_rel_mse", 0.1}}}}}},
-      {"equal_samples", {{"4spp", {{{"label", "a"}, {"mean_rel_mse", 0.1}}}}}},
-      {"equal_time_machines",
-       {{"1s", {{"cpus", {"Xeon <A>", "EPYC B"}}, {"mixed_cpus", true}, {"mixed_hosts", true}}}}}};
-  data.scenes.push_back(scene);
-  const std::string mixed = ranking_tables(data, 0);
-  EXPECT_EQ(count_of(mixed, "Not comparable"), 1u);  // the time budget only
-  EXPECT_NE(mixed.find("Xeon &lt;A&gt;; EPYC B"), std::string::npos);
-  data.scenes[0].derived["equal_time_machines"]["1s"]["mixed_cpus"] = false;
-  EXPECT_EQ(ranking_tables(data, 0).find("Not comparable"), std::string::npos);
 }
 
 // A stress.json in the matrix folder becomes the robustness section, escaped; a malformed

@@ -87,7 +87,7 @@ function logLogPlot(canvas, spec) {
   for (const line of spec.lines) {
     if (!(line.y > 0)) continue;
     ctx.strokeStyle = '#666666';
-    ctx.setLineDash([5, 4]);
+    ctx.setLineDash(line.dash || [5, 4]);
     ctx.beginPath();
     ctx.moveTo(margin.left, py(line.y));
     ctx.lineTo(w - margin.right, py(line.y));
@@ -117,7 +117,7 @@ function logLogPlot(canvas, spec) {
       if (p.info) positions.push({x: px(p.x), y: py(p.y), info: p.info});
       ctx.beginPath();
       ctx.arc(px(p.x), py(p.y), 3.5, 0, 2 * Math.PI);
-      // Hollow: below the reference's noise floor, so not a measured error.
+      // Hollow: within 10× the reference's noise floor, so not a measured error.
       if (p.hollow) {
         ctx.fillStyle = '#ffffff';
         ctx.fill();
@@ -184,25 +184,26 @@ function drawPlot(canvas, scene) {
   const kind = canvas.dataset.plot;
   const colour = (v) => scene.variants[v].colour;
   const label = (v) => scene.variants[v].label;
-  const floorNote = (below) => below ? ' (below the reference noise floor)' : '';
-  const floorLine = [{y: scene.noise_floor}];
+  const floorNote = (below) => below ? ' (within 10× the reference noise floor)' : '';
+  // The floor dashed, 10× the floor (below which errors tie) dotted.
+  const floorLine = [{y: scene.noise_floor, dash: [5, 4]}, {y: scene.noise_tie_below, dash: [1, 3]}];
   if (kind === 'samples' || kind === 'time') {
     const series = scene.convergence.map((curve) => ({
       colour: colour(curve.variant), joined: true, band: true,
       points: curve.points.map((p) => ({
         x: kind === 'samples' ? p[0] : p[1], y: p[2], lo: p[3], hi: p[4], hollow: p[5],
         info: label(curve.variant) + ': ' + p[0] + ' passes, ' + formatNumber(p[1]) +
-              ' s render, relMSE ' + formatNumber(p[2]) + ' (seeds ' + formatNumber(p[3]) +
+              ' s prepare + render, relMSE ' + formatNumber(p[2]) + ' (seeds ' + formatNumber(p[3]) +
               ' – ' + formatNumber(p[4]) + ')' + floorNote(p[5]),
       })),
     }));
     logLogPlot(canvas, {series, lines: floorLine, xLabel: kind === 'samples'
-        ? 'passes (samples per pixel)' : 'render time (s)', yLabel: 'relMSE'});
+        ? 'passes' : 'prepare + render time (s)', yLabel: 'relMSE'});
   } else if (kind === 'speed') {
     const byVariant = new Map();
     scene.speed.points.forEach((p) => {
       if (!byVariant.has(p.variant)) byVariant.set(p.variant, []);
-      const below = p.rel_mse < scene.noise_floor;
+      const below = p.rel_mse < scene.noise_tie_below;
       byVariant.get(p.variant).push({
         x: p.seconds, y: p.rel_mse, label: p.budget, hollow: below,
         info: label(p.variant) + ' at ' + p.budget + ': ' + formatNumber(p.seconds) +
