@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "reports/html_escape.h"
+#include "reports/table_cells.h"
 
 namespace gibench {
 
@@ -39,9 +40,7 @@ std::string robustness_section(const ReportData& data) {
   if (stress.contains("provenance") && stress["provenance"].is_object())
     out += ": code version " + escape_html(text_of(stress["provenance"], "code_version")) + ", " +
            escape_html(text_of(stress["provenance"], "cpu"));
-  out +=
-      "). A <em>known limit</em> fails for the documented reason in its detail; docs/stress.md "
-      "gives each criterion.</p>";
+  out += ").</p>";
   out +=
       "<table class=\"stress\"><tr><th>case</th><th>algorithm</th><th>status</th>"
       "<th>criterion</th><th>figure</th><th>threshold</th><th>detail</th></tr>";
@@ -53,7 +52,12 @@ std::string robustness_section(const ReportData& data) {
            escape_html(text_of(c, "figure")) + "</td>" + cell(text_of(c, "threshold")) +
            cell(text_of(c, "detail")) + "</tr>";
   }
-  return out + "</table></section>";
+  return out + "</table>" +
+         rule_line(
+             "A case passes when its figure meets its threshold under its criterion "
+             "(docs/stress.md); a <em>known limit</em> fails for the documented reason "
+             "in its detail.") +
+         "</section>";
 }
 
 }  // namespace gibench
