@@ -24,6 +24,12 @@ double number_in(const json& object, const char* key, double fallback = kNaN) {
   return it != object.end() && it->is_number() ? it->get<double>() : fallback;
 }
 
+std::string string_in(const json& object, const char* key) {
+  if (!object.is_object()) return "";
+  const auto it = object.find(key);
+  return it != object.end() && it->is_string() ? it->get<std::string>() : "";
+}
+
 // How a cell's error at the budget was obtained (the cell's `budget_outcome.status`).
 enum class Outcome { Exact, WithinTolerance, Interpolated, OverBudget, NotRecorded };
 
@@ -50,7 +56,7 @@ CellAtBudget at_budget_of(const json& cell, const Budget& budget) {
       number_in(cell, "cost_seconds",
                 number_in(cell, "prepare_seconds", 0.0) + number_in(cell, "render_seconds", 0.0));
   out.final_passes = number_in(cell, "passes", 0.0);
-  out.pass_unit = cell.value("pass_unit", std::string("pass"));
+  out.pass_unit = cell.contains("pass_unit") ? string_in(cell, "pass_unit") : "pass";
   const auto spp = cell.find("pass_is_sample_per_pixel");
   out.pass_is_sample_per_pixel = spp != cell.end() && spp->is_boolean()
                                      ? spp->get<bool>()
@@ -66,7 +72,8 @@ CellAtBudget at_budget_of(const json& cell, const Budget& budget) {
   }
   const auto recorded = cell.find("budget_outcome");
   const json outcome = recorded != cell.end() && recorded->is_object() ? *recorded : json::object();
-  if (at->is_null()) {
+  const std::string status = string_in(outcome, "status");
+  if (at->is_null() || status == "over_budget") {
     out.outcome = Outcome::OverBudget;
     out.minimum_cost_seconds = number_in(outcome, "minimum_cost_seconds", out.cost_seconds);
     return out;
@@ -74,8 +81,7 @@ CellAtBudget at_budget_of(const json& cell, const Budget& budget) {
   out.metrics = &at->at("metrics");
   out.passes_at_budget = number_in(*at, "passes", out.final_passes);
   out.seconds_at_budget = number_in(*at, "seconds", out.cost_seconds);
-  const std::string status = outcome.value("status", std::string());
-  if (status == "interpolated" || at->value("method", std::string()) == "interpolated")
+  if (status == "interpolated" || string_in(*at, "method") == "interpolated")
     out.outcome = Outcome::Interpolated;
   else if (status == "within_tolerance" || (status.empty() && !samples))
     out.outcome = Outcome::WithinTolerance;
