@@ -80,6 +80,12 @@ check "no raw injection in the page" bash -c "! grep -qF '$injection' '$report'"
 check "injection shown escaped" grep -qF "$escaped" "$report"
 check "no http:// or https:// in the page" bash -c "! grep -qE 'https?://' '$report'"
 check "not-applicable reason shown" grep -qF "cannot model" "$report"
+# Rankings (docs/report.md): each table states its rule, radiosity (a solver pass) is listed
+# but not ranked at equal samples, and no mean rank averages budgets of different kinds.
+check "equal-time rankings state their rule" grep -qF '<p class="rule">Equal time: the error at exactly the budget' "$report"
+check "equal-sample rankings state their rule" grep -qF '<p class="rule">Equal samples: the final error' "$report"
+check "radiosity is listed, not ranked, at equal samples" grep -qF "not ranked: one pass is solver pass" "$report"
+check "no mean rank over all budgets" bash -c "! grep -qF 'all budgets' '$report'"
 
 # GIBENCH_CHROMIUM names another Chromium binary (empty: none, to exercise the skip).
 chromium_bin=${GIBENCH_CHROMIUM-$(command -v chromium || true)}
