@@ -16,6 +16,7 @@
 #include <string>
 
 #include "common/metrics.h"
+#include "common/reference_noise.h"
 
 namespace gibench {
 
@@ -66,8 +67,9 @@ Reference import_external_reference(const std::filesystem::path& scene_file,
 
 // An error is told apart from a reference only when it is at least this many times the
 // reference's noise floor (the square of mean_relative_standard_error); below it, it is a tie
-// within reference noise, never a win (docs/results-schema.md).
-inline constexpr double kRankableNoiseFloorFactor = 10.0;
+// within reference noise, never a win (docs/results-schema.md). The one value lives in
+// common/reference_noise.h, which the report (linking no harness code) reads too.
+inline constexpr double kRankableNoiseFloorFactor = kReferenceNoiseFactor;
 
 // Mean over pixels and channels of √(variance of the mean) / (|mean| + 0.01): the
 // reference's own relative noise floor.

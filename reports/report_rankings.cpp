@@ -110,9 +110,11 @@ std::vector<std::string> at_budget_notes(const json& entry, const json& conclusi
   const size_t not_recorded = at.is_object() ? at.value("not_recorded_seeds", size_t{0}) : 0;
   if (interpolated > 0) {
     const json passes = at.value("passes", json::object());
-    notes.push_back(fmt::format("error interpolated at {:g} s in {} of {} seeds ({} passes)",
-                                json_number(conclusions, "seconds"), interpolated, seeds,
-                                format_number(json_number(passes, "mean"))));
+    notes.push_back(
+        fmt::format("error interpolated at {:g} s in {} of {} seeds; {} passes at the "
+                    "budget (mean over seeds)",
+                    json_number(conclusions, "seconds"), interpolated, seeds,
+                    format_number(json_number(passes, "mean"))));
   }
   if (not_recorded > 0)
     notes.push_back(fmt::format(

@@ -94,7 +94,8 @@ TEST(ReportTables, RankingsShowTiesSharedRanksAndTheVariantsNotRanked) {
   EXPECT_EQ(count_of(html, "<td class=\"num\">=1</td>"), 2u);  // b and c share rank 1
   EXPECT_EQ(count_of(html, "<td class=\"num\">3</td>"), 1u);
   EXPECT_NE(html.find("not separated from b: per-seed relMSE ranges overlap"), std::string::npos);
-  EXPECT_NE(html.find("error interpolated at 0.5 s in 2 of 2 seeds (3.5 passes)"),
+  EXPECT_NE(html.find("error interpolated at 0.5 s in 2 of 2 seeds; 3.5 passes at the budget (mean "
+                      "over seeds)"),
             std::string::npos);
   EXPECT_NE(html.find("cannot fit 0.5 s: minimum cost 0.91 s"), std::string::npos);
   EXPECT_NE(html.find("not ranked: one pass is &lt;script&gt;"), std::string::npos);
