@@ -17,7 +17,9 @@
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/metrics.h"
+#include "common/reference_noise.h"
 #include "common/stopwatch.h"
+#include "harness/matrix_bias_variance.h"
 #include "harness/matrix_derived.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
@@ -240,7 +242,7 @@ class MatrixRun {
              {"render_seconds", progress.render_seconds},
              {"total_seconds", progress.total_seconds()},
              {"metrics", metrics},
-             {"below_reference_noise_floor", m.rel_mse < kRankableNoiseFloorFactor * noise_floor},
+             {"below_reference_noise_floor", within_reference_noise(m.rel_mse, noise_floor)},
              {"nonfinite_samples", film.total_nonfinite_samples()},
              {"rays_cast", session.stats().value("rays_cast", json(nullptr))}});
         curve.push_back({static_cast<double>(progress.passes), progress.total_seconds(), metrics});
@@ -311,9 +313,12 @@ std::optional<json> committed_cell(const fs::path& out, const CellSpec& cell) {
   return record;
 }
 
-// results.json from the cell files present in `out`, for the cells in `cells`.
+// results.json from the cell files present in `out`, for the cells in `cells`. The
+// bias/variance split over seeds reads every cell's image, so it is computed only by the
+// final assembly of a run (and by merge), not after every cell.
+enum class Assembly { AfterCell, Final };
 void assemble_results(const MatrixConfig& config, const std::vector<CellSpec>& cells,
-                      const fs::path& out, const json& shard) {
+                      const fs::path& out, const json& shard, Assembly assembly) {
   std::vector<json> finished;
   json summary = {{"ok", 0}, {"failed", 0}, {"not_applicable", 0}};
   for (const CellSpec& cell : cells) {
@@ -331,7 +336,9 @@ void assemble_results(const MatrixConfig& config, const std::vector<CellSpec>& c
                   {"cells_finished", finished.size()},
                   {"complete", finished.size() == cells.size()},
                   {"summary", summary}};
-  results["derived"] = derive_matrix_conclusions(config, finished);
+  results["derived"] = assembly == Assembly::Final
+                           ? derive_matrix_conclusions(config, finished, exr_image_loader(out))
+                           : derive_matrix_conclusions(config, finished);
   results["cells"] = finished;
   write_text_file_atomically(out / "results.json", results.dump(1) + "\n");
 }
@@ -439,10 +446,10 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     if (status == "failed")
       std::fprintf(stderr, "%s  failed: %s\n", terminal ? "\n" : "",
                    result["reason"].get<std::string>().c_str());
-    if (!single_cell) assemble_results(config, mine, options.out, shard);
+    if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::AfterCell);
   }
   if (terminal) std::fprintf(stderr, "\n");
-  if (!single_cell) assemble_results(config, mine, options.out, shard);
+  if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::Final);
   return summary;
 }
 
@@ -477,7 +484,7 @@ void merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& o
   }
   write_text_file_atomically(out / "matrix-config.json", source->dump(2) + "\n");
   // Exactly what one unsharded run writes.
-  assemble_results(config, all, out, {{"index", 0}, {"count", 1}});
+  assemble_results(config, all, out, {{"index", 0}, {"count", 1}}, Assembly::Final);
 }
 
 }  // namespace gibench

@@ -16,7 +16,6 @@
 #include <string>
 
 #include "common/metrics.h"
-#include "common/reference_noise.h"
 
 namespace gibench {
 
@@ -64,12 +63,6 @@ Reference import_external_reference(const std::filesystem::path& scene_file,
                                     const std::optional<std::pair<int, int>>& resolution,
                                     const std::filesystem::path& exr,
                                     const std::filesystem::path& store);
-
-// An error is told apart from a reference only when it is at least this many times the
-// reference's noise floor (the square of mean_relative_standard_error); below it, it is a tie
-// within reference noise, never a win (docs/results-schema.md). The one value lives in
-// common/reference_noise.h, which the report (linking no harness code) reads too.
-inline constexpr double kRankableNoiseFloorFactor = kReferenceNoiseFactor;
 
 // Mean over pixels and channels of √(variance of the mean) / (|mean| + 0.01): the
 // reference's own relative noise floor.
