@@ -45,8 +45,9 @@ find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
-# OpenImageIO's CMake config is broken on Debian 12 (it names /usr/include/opencv4); use its
-# pkg-config file instead (see ENVIRONMENT.md).
+# OpenImageIO's CMake config is broken on Debian 12: its imported target lists
+# /usr/include/opencv4 as an include folder, which exists only when OpenCV's headers are
+# installed, so CMake's generate step fails. Its pkg-config file is correct; use that.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
 

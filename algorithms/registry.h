@@ -1,6 +1,6 @@
-// The one explicit table of algorithms (STYLE.md: no static-initialiser self-registration,
-// which linkers drop from static libraries). Add a new algorithm here and in
-// algorithms/CMakeLists.txt.
+// The one explicit table of algorithms (docs/adding-an-algorithm.md, "The registry table"):
+// no static-initialiser self-registration, which linkers drop from static libraries. Add a new
+// algorithm here and in algorithms/CMakeLists.txt.
 #pragma once
 
 #include <memory>

@@ -1,6 +1,6 @@
 find_package(benchmark REQUIRED)
 
-# gibench_micro: every Google Benchmark case in one executable (issue 10); results and how to
+# gibench_micro: every Google Benchmark case in one executable; results and how to
 # reproduce them: docs/performance.md. bench/fit_growth.py fits growth exponents from its
 # JSON output.
 add_executable(gibench_micro

@@ -1,8 +1,8 @@
-// BVH build time against triangle count (issue 10): SceneView construction — Embree's
-// high-quality, robust BVH build plus gibench's copies of the vertex and index buffers — for
-// the procedural blob of bench_scenes.h at 2^12 … 2^20 triangles, alone in a scene. N is the
-// triangle count; bench/fit_growth.py fits the growth exponent from the JSON output, and
-// Complexity() names the closest textbook class.
+// BVH build time against triangle count (docs/performance.md, "BVH build, metrics, film"):
+// SceneView construction — Embree's high-quality, robust BVH build plus gibench's copies of the
+// vertex and index buffers — for the procedural blob of bench_scenes.h at 2^12 … 2^20 triangles,
+// alone in a scene. N is the triangle count; bench/fit_growth.py fits the growth exponent from the
+// JSON output, and Complexity() names the closest textbook class.
 #include <benchmark/benchmark.h>
 
 #include <chrono>

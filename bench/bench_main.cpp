@@ -1,5 +1,5 @@
-// gibench_micro: every microbenchmark in one executable (issue 10). Google Benchmark's own
-// flags apply (--benchmark_filter, --benchmark_format=json, --benchmark_out=FILE, ...);
+// gibench_micro: every microbenchmark in one executable (docs/performance.md). Google Benchmark's
+// own flags apply (--benchmark_filter, --benchmark_format=json, --benchmark_out=FILE, ...);
 // --memory-probe=ALGORITHM is the child mode of the peak-memory cases (bench_memory.h).
 // Results and how to reproduce them: docs/performance.md.
 #include <benchmark/benchmark.h>

@@ -1,7 +1,7 @@
-// Peak memory of a 1M-triangle scene rendered at 1024×1024 (issue 10: under 1 GiB). Peak
-// resident memory is a whole-process high-water mark, so each algorithm renders in a child
-// process of its own — gibench_micro re-run with --memory-probe=ALGORITHM — and the parent
-// reads the child's peak from wait4's rusage.
+// Peak memory of a 1M-triangle scene rendered at 1024×1024 (target: under 1 GiB;
+// docs/performance.md, "Targets, measured"). Peak resident memory is a whole-process high-water
+// mark, so each algorithm renders in a child process of its own — gibench_micro re-run with
+// --memory-probe=ALGORITHM — and the parent reads the child's peak from wait4's rusage.
 #pragma once
 
 #include <string>

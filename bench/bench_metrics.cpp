@@ -1,6 +1,6 @@
-// The harness's own per-pixel work (issue 10): image metrics against a reference, per
-// megapixel, and film accumulation, per sample. Both run on one thread, as the harness and
-// each render tile do.
+// The harness's own per-pixel work (docs/performance.md, "BVH build, metrics, film"): image metrics
+// against a reference, per megapixel, and film accumulation, per sample. Both run on one thread, as
+// the harness and each render tile do.
 //
 //   ImageMetrics/<side>  compute_metrics (MSE, relMSE, MAPE, SMAPE, max, trimmed relMSE and
 //                        SSIM) on a side × side pair of noisy images

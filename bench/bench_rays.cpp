@@ -272,7 +272,7 @@ BENCHMARK_CAPTURE(PathTracer, cornell_box, "cornell-box")
 // 256); the `_single` counters time them as one call per ray instead (rtcIntersect1 /
 // rtcOccluded1), for comparison.
 //   target_ratio  the path tracer's rays/s over bare Embree's rate for incoherent (diffuse
-//                 bounce) rays: issue 10's target (≥ 0.8)
+//                 bounce) rays: the target (≥ 0.8; docs/performance.md)
 //   efficiency    stricter: the bare time for the path tracer's own ray counts,
 //                 n_camera / r_camera + n_bounce / r_bounce + n_shadow / r_shadow, over the
 //                 path tracer's time (camera and shadow rays are cheaper than bounce rays)

@@ -1,8 +1,8 @@
-// Thread scaling of every algorithm's render phase (issue 10: two threads at least 1.8× as
-// fast as one). Each iteration prepares a fresh instance (untimed) and times the same
-// `advance` passes once with one worker thread and once with two (tbb::global_control),
-// in alternating order, so both see the same machine state; `speedup` is
-// Σ t_1 / Σ t_2 over the iterations. cornell-box at 128×128 with each algorithm's defaults
+// Thread scaling of every algorithm's render phase (target: two threads at least 1.8× as fast
+// as one; docs/performance.md). Each iteration prepares a fresh instance (untimed) and times
+// the same `advance` passes once with one worker thread and once with two
+// (tbb::global_control), in alternating order, so both see the same machine state; `speedup`
+// is Σ t_1 / Σ t_2 over the iterations. cornell-box at 128×128 with each algorithm's defaults
 // (radiosity also with its hierarchical solver).
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>

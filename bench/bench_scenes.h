@@ -1,6 +1,6 @@
 // Scenes the microbenchmarks share: the shipped scenes at a benchmark resolution, and
-// cornell-box with a procedural mesh of a chosen triangle count (issue 10: "a procedural mesh
-// of about 1M triangles"; BVH build time against triangle count).
+// cornell-box with a procedural mesh of a chosen triangle count (docs/performance.md, "The cases":
+// "a procedural mesh of about 1M triangles"; BVH build time against triangle count).
 #pragma once
 
 #include <cstddef>

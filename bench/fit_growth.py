@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Growth exponents from gibench_micro's JSON output (issue 10).
+"""Growth exponents from gibench_micro's JSON output (docs/performance.md).
 
 Usage:
   build/bench/gibench_micro --benchmark_filter='BvhBuild|RadiositySolve' \

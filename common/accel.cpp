@@ -359,7 +359,8 @@ void SceneView::fill_hit(const Ray& ray, const RTCRayHit& rayhit, SurfaceHit& hi
     const vec3& p0 = mesh.positions[tri.x];
     const vec3& p1 = mesh.positions[tri.y];
     const vec3& p2 = mesh.positions[tri.z];
-    // The hit point from barycentrics, not origin + t·direction (TESTING.md, ray spawning).
+    // The hit point from barycentrics, not origin + t·direction (docs/testing.md, "Ray spawning by
+    // error bounds").
     p_object = w * p0 + u * p1 + v * p2;
     error_object = barycentric_point_error(vec3(w, u, v), p0, p1, p2);
     ng_object = record->unit_normals[rayhit.hit.primID];

@@ -1,4 +1,4 @@
-// The interface every light-transport algorithm implements (DESIGN.md, "The algorithm
+// The interface every light-transport algorithm implements (docs/design.md, "The algorithm
 // interface"): declare what it can model, prepare once, then advance progressively.
 #pragma once
 

@@ -21,8 +21,8 @@ float fresnel_dielectric(float cos_theta_i, float eta);
 // reflection.
 bool refract(const vec3& wo, const vec3& n, float eta, vec3& wt);
 
-// Mirror reflection of wo about n: r = 2(wo·n)n − wo (TESTING.md's r = d − 2(d·n)n with
-// d = −wo).
+// Mirror reflection of wo about n: r = 2(wo·n)n − wo, which is r = d − 2(d·n)n with
+// d = −wo (docs/testing.md, "Mirror reflection").
 inline vec3 reflect(const vec3& wo, const vec3& n) {
   return 2.0f * glm::dot(wo, n) * n - wo;
 }

@@ -1,4 +1,4 @@
-// The feature model (DESIGN.md "Features"): what a scene needs, what an algorithm can model.
+// The feature model (docs/design.md, "Features"): what a scene needs, what an algorithm can model.
 // A scene's requirements are computed from its content; an algorithm declares what it
 // supports; the harness runs a pair only when requirements ⊆ supported and otherwise names
 // the missing features.

@@ -1,6 +1,6 @@
 // The image an algorithm renders into. Each pixel keeps, in double precision, the sum and
 // the sum of squares of its samples per channel plus the sample count, so every image has a
-// per-pixel variance estimate (DESIGN.md, "Measuring honestly").
+// per-pixel variance estimate (docs/design.md, "Measuring honestly").
 //
 // Non-finite samples (NaN or ±Inf) are counted per pixel and kept out of the sums: the count
 // makes the run fail; leaving them out keeps the rest of the image inspectable. Nothing is

@@ -1,5 +1,5 @@
-// Image error metrics against a reference (issue 6; Metrics live in the harness, never in
-// an algorithm — STYLE.md). Images are linear RGB in double precision.
+// Image error metrics against a reference. They live in the harness, never in an algorithm
+// (docs/design.md, "Layers and data flow"). Images are linear RGB in double precision.
 //
 // Every metric averages over pixels and the three channels unless it says otherwise:
 //   MSE          mean (t − r)²

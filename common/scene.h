@@ -118,7 +118,7 @@ struct Scene {
   LoadReport load_report;
 };
 
-// The features this scene needs an algorithm to model (DESIGN.md).
+// The features this scene needs an algorithm to model (docs/design.md, "Features").
 FeatureSet required_features(const Scene& scene);
 
 }  // namespace gibench

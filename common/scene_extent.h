@@ -1,6 +1,6 @@
 // Refusing scenes that Embree 3 cannot trace correctly: beyond about 1e11 from the origin
-// its single-precision traversal reports false hits (TESTING.md, "Embree"). gibench refuses
-// geometry, cameras and lights farther than kMaxSceneCoordinate — a factor of ten inside
+// its single-precision traversal reports false hits (docs/testing.md, "Far geometry"). gibench
+// refuses geometry, cameras and lights farther than kMaxSceneCoordinate — a factor of ten inside
 // that limit — with a message naming the offending element, instead of rendering wrong.
 #pragma once
 

@@ -1,6 +1,6 @@
 // Runs a benchmark matrix cell by cell, writing each finished cell atomically and
 // re-assembling results.json after each, so a run killed at any moment leaves valid results
-// and `--resume` computes only what is missing (issue 6).
+// and `--resume` computes only what is missing (docs/results-schema.md).
 //
 // Output folder:
 //   matrix-config.json          the configuration as run (scenes resolved)

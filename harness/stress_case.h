@@ -1,4 +1,4 @@
-// One stress case of `gibench stress` (TESTING.md, "Numerical robustness at the extremes"):
+// One stress case of `gibench stress` (docs/testing.md, "Numerical robustness"):
 // a named extreme input, the criterion it must meet, and the figure that measures it.
 //
 // A case runs once per algorithm that can model it (its scene's required features ⊆ the

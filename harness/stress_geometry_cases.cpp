@@ -1,6 +1,6 @@
-// Stress cases on geometry and ray spawning (TESTING.md, "Numerical robustness at the
-// extremes"): gaps and shells thinner than any fixed epsilon, grazing rays, a light almost on
-// a surface, broken meshes, coincident surfaces, and geometry beyond Embree 3's precision.
+// Stress cases on geometry and ray spawning (docs/testing.md, "Numerical robustness"): gaps
+// and shells thinner than any fixed epsilon, grazing rays, a light almost on a surface, broken
+// meshes, coincident surfaces, and geometry beyond Embree 3's precision.
 #include <fmt/format.h>
 
 #include <cmath>
@@ -81,10 +81,10 @@ StressOutcome run_thin_shell(const StressContext& context, const std::string& al
 // --- grazing camera over a large plane ----------------------------------------------------
 
 // A 1e6-wide diffuse plane (ρ = 0.5) under a directional light straight down with E = 2π:
-// L = ρ/π · E · cos θ = 1 at every point (TESTING.md's point-light formula with the light at
-// infinity). The camera is 1 above it, looking 0.29° below the horizon with a field of view
-// of 1.15°, so most rows of pixels meet the plane at under 1°, from 60 units away out to the
-// horizon row, 5e5 away.
+// L = ρ/π · E · cos θ = 1 at every point (docs/testing.md, "Point light over a diffuse plane",
+// with the light at infinity). The camera is 1 above it, looking 0.29° below the horizon with a
+// field of view of 1.15°, so most rows of pixels meet the plane at under 1°, from 60 units away out
+// to the horizon row, 5e5 away.
 Scene grazing_scene(const StressContext&) {
   Scene scene;
   Material white;
@@ -150,10 +150,10 @@ StressOutcome run_grazing_plane(const StressContext& context, const std::string&
 
 // --- point light 1e-4 above a surface -----------------------------------------------------
 
-// L(x, z) = ρ/π · I · cos θ / r² = ρ/π · I · h / r³ on the plane (TESTING.md), and
-// ∫∫ h / r³ dA over a rectangle is its solid angle seen from the light, with the closed form
-// Ω(x, z) = atan(x z / (h √(x² + z² + h²))) for the rectangle [0, x] × [0, z] (the corner
-// under the light). A pixel's expected mean is ρ/π · I · Ω_pixel / A_pixel.
+// L(x, z) = ρ/π · I · cos θ / r² = ρ/π · I · h / r³ on the plane (docs/testing.md, "Point light
+// over a diffuse plane"), and ∫∫ h / r³ dA over a rectangle is its solid angle seen from the light,
+// with the closed form Ω(x, z) = atan(x z / (h √(x² + z² + h²))) for the rectangle [0, x] × [0, z]
+// (the corner under the light). A pixel's expected mean is ρ/π · I · Ω_pixel / A_pixel.
 constexpr float kLightHeight = 1e-4f;
 
 Scene point_light_scene(const StressContext&) {

@@ -47,10 +47,10 @@ class PreparedAlgorithm {
 // The scale-1 image of scenes/stress/scale-base.json, rendered once per algorithm and run.
 const Film& scale_base_film(const StressContext& context, const std::string& algorithm);
 
-// Per-pixel two-sample Z-test (TESTING.md): z = (a − f·b) / sqrt(var_a/n_a + f²·var_b/n_b),
-// each per-sample variance floored at 1e-4·(scale)², Šidák-corrected α = 0.01 over every
-// pixel×channel; pass when at least 99.75% of the tests have p > α'. `b_factor` f compares a
-// with a scaled b.
+// Per-pixel two-sample Z-test (docs/testing.md, "Per-pixel Z-test"):
+// z = (a − f·b) / sqrt(var_a/n_a + f²·var_b/n_b), each per-sample variance floored at
+// 1e-4·(scale)², Šidák-corrected α = 0.01 over every pixel×channel; pass when at least 99.75%
+// of the tests have p > α'. `b_factor` f compares a with a scaled b.
 struct FilmComparison {
   double pass_fraction = 0.0;
   double worst_z = 0.0;

@@ -1,4 +1,5 @@
-// Stress cases on units (TESTING.md, "Scale sweep" and "Linearity"): the same scene at every
+// Stress cases on units (docs/testing.md, "Scale sweep and translation" and
+// "Linearity under emitter scaling"): the same scene at every
 // scale from 1e-4 to 1e7 and 1e6 from the origin must render like scale 1, and emitters
 // scaled by 1e8 or 1e-8 must scale the image exactly.
 //

@@ -1,5 +1,5 @@
-// Stress cases on light transport and solvers (TESTING.md, "Analytic scenes" and
-// "Accumulation"): a furnace that almost never absorbs, extreme refractive indices, a
+// Stress cases on light transport and solvers (docs/testing.md, "Analytic scenes" and
+// "Accumulation in double"): a furnace that almost never absorbs, extreme refractive indices, a
 // million samples in one pixel, radiosity at ρ → 1 and with one patch, and photon maps at
 // both ends of their size.
 #include <fmt/format.h>
@@ -62,7 +62,7 @@ StressOutcome run_deep_furnace(const StressContext& context, const std::string& 
 
 // --- refractive indices 1.0001 and 4.0 ----------------------------------------------------
 
-// The smooth-dielectric furnace (TESTING.md): a non-absorbing glass sphere under a uniform
+// The smooth-dielectric furnace (docs/testing.md): a non-absorbing glass sphere under a uniform
 // background of radiance 1 renders as exactly 1 everywhere, whatever its index; at n = 4
 // most light is trapped by total internal reflection (critical angle 14.5°), at 1.0001 the
 // Fresnel reflectance is ~1e-9 and refraction bends by under 0.01°.

@@ -1,6 +1,6 @@
 # gibench_reports: the HTML report. It reads only results files (results.json, cell records,
 # images, the references they name) and links gibench_common for JSON and image reading —
-# never an algorithm (DESIGN.md).
+# never an algorithm (docs/design.md, "Layers and data flow").
 # The page's script is these files concatenated in this order (report_html.cpp).
 set(report_asset_names dom_helpers_js hdr_image_js image_viewer_js plots_js self_test_js
                        report_main_js report_css)

@@ -1,7 +1,7 @@
 // The report's view of a matrix output folder: results.json read strictly (every problem an
 // InputError naming the file and the JSON path), cells grouped by scene, variant and budget,
 // and the reference provenance each scene's cells name. Only results files are read here —
-// nothing links an algorithm (DESIGN.md).
+// nothing links an algorithm (docs/design.md).
 #pragma once
 
 #include <cstdint>

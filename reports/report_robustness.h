@@ -1,6 +1,6 @@
-// The report's robustness section (issue 9): `gibench stress` results read from the matrix
-// folder's stress.json, one row per case and algorithm with its criterion, measured figure
-// and threshold. Every string goes through escape_html.
+// The report's robustness section (docs/report.md, docs/stress.md): `gibench stress` results read
+// from the matrix folder's stress.json, one row per case and algorithm with its criterion, measured
+// figure and threshold. Every string goes through escape_html.
 #pragma once
 
 #include <string>

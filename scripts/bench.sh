@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Builds and runs the microbenchmark suite (bench/, issue 10) and fits the growth exponents:
+# Builds and runs the microbenchmark suite (bench/; docs/performance.md) and fits the growth
+# exponents:
 #   scripts/bench.sh                      every case, medians of 3 repetitions
 #   scripts/bench.sh 'PathTracer|BvhBuild' only the cases matching a regular expression
 # Writes out/bench/micro.json (Google Benchmark's JSON, machine context included) and prints

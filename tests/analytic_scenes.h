@@ -1,5 +1,5 @@
-// Scenes with closed-form images that several algorithms' tests render (TESTING.md "Analytic
-// scenes"): a point light over a diffuse plane, and a glass or mirror sphere under a
+// Scenes with closed-form images that several algorithms' tests render (docs/testing.md,
+// "Analytic scenes"): a point light over a diffuse plane, and a glass or mirror sphere under a
 // uniform background.
 #pragma once
 
@@ -64,7 +64,7 @@ inline dvec3 plane_pixel_expectation(const PlaneSetup& s, const Camera& camera, 
 
 // A non-absorbing glass sphere under a uniform background of radiance 1 renders as exactly
 // 1 in expectation everywhere: Fresnel, total internal reflection and the 1/η² radiance
-// scaling must balance (TESTING.md, smooth-dielectric furnace). A mirror of albedo < 1 in
+// scaling must balance (docs/testing.md, "Smooth-dielectric furnace"). A mirror of albedo < 1 in
 // its place must not.
 inline Scene glass_furnace(MaterialKind kind, float albedo) {
   Scene scene;

@@ -96,8 +96,10 @@ if [ -z "$chromium_bin" ] || [ ! -x "$chromium_bin" ]; then
   exit 77
 fi
 
-# Headless flags from ENVIRONMENT.md: no sandbox as root, and no background networking;
-# --disable-dev-shm-usage because containers often have a tiny /dev/shm.
+# Headless Chromium: --no-sandbox because tests run as root; no background networking,
+# component updates or sync, because a test machine reaches no outside host and Chromium
+# would log every refused connection; --disable-dev-shm-usage because containers often have
+# a tiny /dev/shm.
 browser() {
   local profile
   profile=$(mktemp -d -p "$work")

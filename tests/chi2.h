@@ -1,5 +1,5 @@
-// χ² goodness-of-fit harness for sampling routines (see shared/TESTING.md, "χ² test for every
-// sampling routine").
+// χ² goodness-of-fit harness for sampling routines (docs/testing.md, "χ² tests of
+// sampling routines").
 //
 // A sampler is run on n uniform variates from gibench::Sampler; its samples are histogrammed
 // over a grid of parameter-space cells; the expected count of each cell is n times the
@@ -20,10 +20,10 @@
 //  - Samples the sampler rejects (std::nullopt: zero weight, e.g. a light facing away) form
 //    one more cell, expected n(1 - ∫pdf) when the pdf is not full, 0 when it is; the test
 //    then also checks the rejection rate.
-//  - Hard failures that no p-value can excuse (TESTING.md): samples that are not finite or
-//    not in the domain; samples at which the pdf is zero, negative, infinite or NaN ("zero
-//    pdf with non-zero weight"), counted also as samples in zero-pdf cells where the cell
-//    integrates to 0; a negative, infinite or NaN pdf anywhere; and a full pdf whose integral
+//  - Hard failures that no p-value can excuse (docs/testing.md, "Hard failures"): samples
+//    that are not finite or not in the domain; samples at which the pdf is zero, negative, infinite
+//    or NaN ("zero pdf with non-zero weight"), counted also as samples in zero-pdf cells where the
+//    cell integrates to 0; a negative, infinite or NaN pdf anywhere; and a full pdf whose integral
 //    is outside [0.9, 1.1]. A cell that integrates to 0 but holds samples with a positive pdf
 //    is one where the support pokes in between the integrator's points; it is integrated
 //    again 8 times finer and its samples stay in the χ².
@@ -84,7 +84,7 @@ struct Chi2Settings {
 };
 
 struct DirectionChi2Options : Chi2Settings {
-  int cos_theta_bins = 101;  // odd, as TESTING.md asks
+  int cos_theta_bins = 101;  // odd (docs/testing.md, "Sample counts and binning")
   int phi_bins = 202;
   // The histogram's pole; θ and φ are measured in Frame(pole).
   vec3 pole = vec3(0.0f, 0.0f, 1.0f);

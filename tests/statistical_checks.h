@@ -1,4 +1,4 @@
-// Statistical comparisons used by the analytic-scene tests (TESTING.md).
+// Statistical comparisons used by the analytic-scene tests (docs/testing.md, "Statistical tests").
 #pragma once
 
 #include <cmath>
@@ -43,7 +43,7 @@ inline PooledMean pooled_mean(const Film& film, int channel) {
   return out;
 }
 
-// Per-pixel Z-test (Mitsuba 3's render test, TESTING.md): z = |mean − expected| /
+// Per-pixel Z-test (Mitsuba 3's render test; docs/testing.md): z = |mean − expected| /
 // sqrt(var/n), variance floored at `variance_floor`, Šidák-corrected α over every
 // pixel×channel test. Returns the fraction of tests that pass.
 inline double pixel_z_test_pass_fraction(const Film& film,

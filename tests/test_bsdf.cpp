@@ -1,4 +1,4 @@
-// Optics closed forms (TESTING.md, "Optics") and the BSDF sampling weights.
+// Optics closed forms (docs/testing.md, "Optics closed forms") and the BSDF sampling weights.
 #include <gtest/gtest.h>
 
 #include "chi2.h"

@@ -33,8 +33,9 @@ TEST(Film, NonFiniteSamplesAreCountedNotAveraged) {
 }
 
 TEST(Film, DoubleAccumulationBeatsFloatSummation) {
-  // TESTING.md: sum 16M values of exp(U(−5, 20)); the film's double sum must be far more
-  // accurate than naive float summation. Reference: Kahan-compensated long double.
+  // docs/testing.md, "Accumulation in double": sum 16M values of exp(U(−5, 20)); the film's double
+  // sum must be far more accurate than naive float summation. Reference: Kahan-compensated long
+  // double.
   std::mt19937_64 rng(1);
   std::uniform_real_distribution<float> u(-5.0f, 20.0f);
   Film film(1, 1);

@@ -115,8 +115,9 @@ TEST(RayTriangle, GrazingAndEdgeRays) {
 }
 
 TEST(RayQuad, SharedEdgeIsWatertight) {
-  // Mitsuba's check (TESTING.md): a quad of two triangles rotated 90° about (1,1,1); rays
-  // aimed at the midpoint of the shared diagonal must all hit with RTC_SCENE_FLAG_ROBUST.
+  // Mitsuba's check (docs/testing.md, "Embree's robust flag"): a quad of two triangles rotated 90°
+  // about (1,1,1); rays aimed at the midpoint of the shared diagonal must all hit with
+  // RTC_SCENE_FLAG_ROBUST.
   Scene scene = empty_scene();
   const mat3 rotation =
       mat3(glm::rotate(mat4(1.0f), glm::radians(90.0f), glm::normalize(vec3(1.0f, 1.0f, 1.0f))));

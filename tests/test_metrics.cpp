@@ -1,4 +1,4 @@
-// Every metric against a hand-computed example (issue 6).
+// Every metric against a hand-computed example (common/metrics.h).
 #include <gtest/gtest.h>
 
 #include "common/metrics.h"

@@ -1,4 +1,4 @@
-// The path tracer against closed forms (TESTING.md "Analytic scenes"), each statistical test
+// The path tracer against closed forms (docs/testing.md, "Analytic scenes"), each statistical test
 // paired with a deliberately broken input that it must reject.
 #include <gtest/gtest.h>
 

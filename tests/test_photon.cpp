@@ -338,9 +338,9 @@ dvec3 image_mean(const Film& film) {
 }
 
 // Closed diffuse sphere of albedo ρ emitting Le = 1 on both sides, seen from its centre:
-// L = Le / (1 − ρ) everywhere (TESTING.md). On a sphere the area within distance r of a
-// surface point is exactly π r² (Archimedes' cap), so the density estimate has no
-// curvature bias here, and both algorithms must find L.
+// L = Le / (1 − ρ) everywhere (docs/testing.md, "Closed-sphere furnace"). On a sphere the area
+// within distance r of a surface point is exactly π r² (Archimedes' cap), so the density estimate
+// has no curvature bias here, and both algorithms must find L.
 Scene furnace(float albedo) {
   Scene scene;
   add_material(scene, MaterialKind::Diffuse, Color(albedo));

@@ -1,4 +1,4 @@
-// Radiosity (algorithms/radiosity/) against closed forms (TESTING.md): form factors of
+// Radiosity (algorithms/radiosity/) against closed forms (docs/testing.md): form factors of
 // configurations with known values, reciprocity and closure, the inside-a-sphere solution,
 // the falling residual, convergence to the path tracer as patches shrink, and the feature
 // model. Each statistical test is paired with a broken input it must reject.
@@ -31,7 +31,7 @@ using testing::render;
 
 // Every form-factor z-test in this file shares one family-wise α = 0.01.
 constexpr size_t kFormFactorTests = 7;
-constexpr uint64_t kRays = 400000;  // TESTING.md: 400,000 samples per configuration
+constexpr uint64_t kRays = 400000;  // 400,000 per configuration (docs/testing.md, "Form factors")
 
 struct Estimate {
   double mean = 0.0, standard_error = 0.0;
@@ -346,7 +346,7 @@ TEST(RadiosityFormFactor, ClosureInAClosedRoom) {
 }
 
 // Inside a closed diffuse sphere F_ij = A_j / A for every pair of patches, so with emission
-// Le_i on some patches L_i = Le_i + ρ/(1 − ρ)·(area-mean of Le) (TESTING.md).
+// Le_i on some patches L_i = Le_i + ρ/(1 − ρ)·(area-mean of Le) (docs/testing.md).
 struct SphereRun {
   std::vector<double> radiance;  // L_i of the inside patches
   std::vector<double> expected;

@@ -1,4 +1,4 @@
-// Floating-point robustness of ray spawning (TESTING.md, "Numerical robustness"): pbrt-v4's
+// Floating-point robustness of ray spawning (docs/testing.md, "Numerical robustness"): pbrt-v4's
 // re-intersection sweep for triangles and spheres over 16 orders of magnitude, and the light
 // sampler at the edges of its input domain.
 #include <gtest/gtest.h>

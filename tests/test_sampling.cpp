@@ -1,5 +1,5 @@
-// χ² goodness-of-fit tests of every warp in common/sampling.h (TESTING.md, "χ² test for every
-// sampling routine"), their behaviour at the edges of the unit square, and mutation checks
+// χ² goodness-of-fit tests of every warp in common/sampling.h (docs/testing.md, "χ² tests of
+// sampling routines"), their behaviour at the edges of the unit square, and mutation checks
 // showing that each test rejects a sampler or pdf that is slightly wrong.
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 // The Whitted-style ray tracer's direct light (algorithms/whitted/; the CPSC 314 lecture's
 // shadows and area lights): point lights and shadows exact per ray, and the numerical
-// integration over area lights against closed-form form factors (TESTING.md "Analytic
+// integration over area lights against closed-form form factors (docs/testing.md, "Analytic
 // scenes"). Statistical checks are each paired with a broken input they must reject.
 #include <gtest/gtest.h>
 
@@ -247,7 +247,7 @@ TEST(WhittedAreaLight, UnitSquareRulesPlaceOnePointPerCell) {
 }
 
 TEST(WhittedAreaLight, EmitterWarpsStayOnTheEmitterAtTheUnitSquareEdges) {
-  // TESTING.md's sampler edges: u = 0 and u = 1 − 2^−24 in each coordinate.
+  // docs/testing.md, "Sampler edges": u = 0 and u = 1 − 2^−24 in each coordinate.
   Emitter triangle;
   triangle.p0 = vec3(0, 2, 0);
   triangle.p1 = vec3(1, 2, 0);
@@ -453,7 +453,8 @@ TEST(WhittedAreaLight, LightStraddlingTheTangentPlaneCountsItsUpperPart) {
 }
 
 // Sphere light of radius r at distance d, its centre θ from the normal: E = π L sin²α cosθ,
-// sin α = r/d, valid while θ + α ≤ π/2 (TESTING.md). Tests the visible-cap domain.
+// sin α = r/d, valid while θ + α ≤ π/2 (docs/testing.md, "Sphere-light irradiance"). Tests the
+// visible-cap domain.
 TEST(WhittedAreaLight, SphereLightMatchesClosedForm) {
   Scene scene;
   const uint32_t m = add_material(scene, MaterialKind::Diffuse, Color(0.5f));

@@ -1,7 +1,7 @@
 // The Whitted-style ray tracer's optics (algorithms/whitted/; Whitted 1980, "An Improved
 // Illumination Model for Shaded Display"): mirror reflection, refraction through a slab,
 // total internal reflection, and glass's energy conservation and robustness, against closed
-// forms (TESTING.md "Optics").
+// forms (docs/testing.md, "Optics closed forms").
 #include <gtest/gtest.h>
 
 #include <algorithm>

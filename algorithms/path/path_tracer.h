@@ -4,7 +4,7 @@
 // |------------------|---------|-----------------------------------------------------------|
 // | max_bounces      | 64      | scattering events per path; -1 = unlimited (roulette     |
 // |                  |         | alone ends paths). 0 shows emitters seen directly, 1 adds |
-// |                  |         | direct illumination (DESIGN.md convention).               |
+// |                  |         | direct illumination (docs/design.md, "Conventions").       |
 // | russian_roulette | true    | unbiased path termination (survival q, weight 1/q)        |
 // | rr_start_bounce  | 3       | first bounce at which roulette may end a path             |
 //

@@ -82,6 +82,7 @@ struct Photon {
   }
 };
 
-static_assert(sizeof(Photon) <= 32, "photons must stay compact (issue 4: at most 32 bytes)");
+static_assert(sizeof(Photon) <= 32,
+              "photons must stay compact: at most 32 bytes (docs/algorithms.md)");
 
 }  // namespace gibench

@@ -1,4 +1,4 @@
-// Refusing photon maps that cannot fit in memory before allocating them (issue 9): a request
+// Refusing photon maps that cannot fit in memory before allocating them (docs/stress.md): a request
 // for more photons than the machine holds is an InputError naming the estimate and the
 // memory available, not a process killed by the OS part-way through tracing.
 //

@@ -1,4 +1,4 @@
-// libFuzzer target for the scene loader (TESTING.md, "Bad input"): any byte string must
+// libFuzzer target for the scene loader (docs/testing.md, "Fuzzing"): any byte string must
 // either load or raise gibench::InputError — never crash, hang, read out of bounds (ASan),
 // hit undefined behaviour (UBSan) or throw anything else. Run by scripts/fuzz.sh.
 #include <cstddef>
