@@ -55,6 +55,13 @@ SettingSpec SettingSpec::choice(std::string name, std::string default_value,
   return s;
 }
 
+SettingSpec max_bounces_setting(const std::string& counted, const std::string& note) {
+  return SettingSpec::integer("max_bounces", 64, -1, 1000000,
+                              "scattering events per " + counted + "; -1 = unlimited" +
+                                  (note.empty() ? "" : " (" + note + ")") +
+                                  "; 0 = emitters seen directly only, 1 = direct light");
+}
+
 std::string SettingSpec::describe_range() const {
   auto number = [](double v) {
     json j = v;

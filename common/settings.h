@@ -33,6 +33,11 @@ struct SettingSpec {
   std::string describe_range() const;
 };
 
+// The `max_bounces` setting every algorithm that follows paths shares (docs/design.md,
+// "Conventions"): scattering events per `counted` (default 64, −1 = unlimited), with an
+// optional note appended to its meaning.
+SettingSpec max_bounces_setting(const std::string& counted, const std::string& note = "");
+
 class Settings {
  public:
   // `source` names where the values came from in messages ("--set", "config.json").

@@ -1,5 +1,6 @@
 # The gibench command-line tool.
 add_library(gibench_harness STATIC
+  algorithm_docs.cpp
   budget.cpp
   render_session.cpp
   time_budget.cpp

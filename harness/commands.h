@@ -46,7 +46,7 @@ int report_command(const std::filesystem::path& folder,
                    const std::optional<std::filesystem::path>& output);
 
 // `gibench algorithms [--json]`
-int algorithms_command(bool as_json);
+int algorithms_command(bool as_json, bool as_markdown);
 
 // `gibench scenes [DIR] [--json]`
 int scenes_command(const std::filesystem::path& folder, bool as_json);

@@ -5,6 +5,7 @@
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/scene_loader.h"
+#include "harness/algorithm_docs.h"
 #include "harness/commands.h"
 
 namespace gibench {
@@ -12,7 +13,11 @@ namespace gibench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-int algorithms_command(bool as_json) {
+int algorithms_command(bool as_json, bool as_markdown) {
+  if (as_markdown) {
+    std::printf("%s", all_settings_tables_markdown().c_str());
+    return 0;
+  }
   json all = json::array();
   for (const AlgorithmEntry& entry : algorithm_table()) {
     const AlgorithmInfo info = entry.info();

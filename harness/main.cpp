@@ -128,7 +128,10 @@ int main(int argc, char** argv) {
 
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");
-  algorithms->add_flag("--json", as_json, "Print JSON");
+  bool as_markdown = false;
+  auto* algorithms_json = algorithms->add_flag("--json", as_json, "Print JSON");
+  algorithms->add_flag("--markdown", as_markdown, "Print the settings tables of docs/algorithms.md")
+      ->excludes(algorithms_json);
 
   std::string scenes_dir = GIBENCH_DEFAULT_SCENES_DIR;
   CLI::App* scenes = app.add_subcommand("scenes", "List scenes, their features, who runs them");
@@ -234,7 +237,7 @@ int main(int argc, char** argv) {
       stress_options.scenes_folder = GIBENCH_SOURCE_SCENES_DIR;
       return stress_command(stress_options);
     }
-    if (*algorithms) return algorithms_command(as_json);
+    if (*algorithms) return algorithms_command(as_json, as_markdown);
     if (*scenes) return scenes_command(scenes_dir, as_json);
   } catch (const InputError& e) {
     std::fprintf(stderr, "gibench: error: %s\n", e.what());

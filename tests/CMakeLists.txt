@@ -37,6 +37,8 @@ gibench_add_test(test_matrix test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
 gibench_add_test(test_time_budget test_time_budget.cpp)
 target_link_libraries(test_time_budget PRIVATE gibench_harness)
+gibench_add_test(test_algorithm_docs test_algorithm_docs.cpp)
+target_link_libraries(test_algorithm_docs PRIVATE gibench_harness)
 gibench_add_test(test_radiosity test_radiosity.cpp)
 
 # Distributed runs (docs/distributed.md): the scripts `gibench slurm` writes and submits, with

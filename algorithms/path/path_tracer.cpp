@@ -28,12 +28,10 @@ AlgorithmInfo PathTracer::info() {
                     Feature::BackgroundLight, Feature::TriangleMesh,   Feature::AnalyticSphere,
                     Feature::AnalyticTorus,   Feature::Instancing,     Feature::ShadingNormals};
   info.settings = {
-      SettingSpec::integer("max_bounces", 64, -1, 1000000,
-                           "scattering events per path; -1 = unlimited; 0 = emitters only, "
-                           "1 = direct light"),
+      max_bounces_setting("path", "Russian roulette alone ends paths"),
       SettingSpec::boolean("russian_roulette", true,
-                           "end paths by unbiased Russian roulette (survival q = min(1, max "
-                           "throughput), weight 1/q)"),
+                           "end paths with survival probability q = min(1, max throughput "
+                           "channel), surviving paths weighted 1/q (unbiased)"),
       SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
                            "first bounce at which Russian roulette may end a path"),
   };

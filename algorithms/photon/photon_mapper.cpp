@@ -32,19 +32,18 @@ AlgorithmInfo PhotonMapper::info() {
       SettingSpec::integer("global_photons", 200000, 1, 1000000000000,
                            "photons emitted for the global map (stored at every diffuse hit)"),
       SettingSpec::integer("caustic_photons", 200000, 1, 1000000000000,
-                           "photons emitted for the caustic map (light -> specular+ -> diffuse)"),
+                           "photons emitted for the caustic map (stored only on light → "
+                           "specular⁺ → diffuse paths)"),
       SettingSpec::integer("k", 50, 1, 10000, "photons per radiance estimate (k nearest)"),
       SettingSpec::real("max_radius", 0.05, 1e-6, 1.0,
-                        "largest radius of an estimate, as a fraction of the scene's bounding "
-                        "radius"),
+                        "largest estimate radius, as a fraction of the scene's bounding-sphere "
+                        "radius (unit-free)"),
       SettingSpec::choice("filter", "cone", {"cone", "box"},
                           "density-estimation kernel: cone (Jensen 2001, k = 1) or box"),
       SettingSpec::integer("gather_rays", 8, 0, 4096,
-                           "final-gather rays per sample for indirect diffuse light; 0 = the "
-                           "global map directly"),
-      SettingSpec::integer("max_bounces", 64, -1, 1000000,
-                           "scattering events per photon path and camera specular chain; -1 = "
-                           "unlimited"),
+                           "final-gather rays per camera sample for indirect diffuse light; 0 = "
+                           "read the global map directly"),
+      max_bounces_setting("photon path and per camera specular chain"),
   };
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;

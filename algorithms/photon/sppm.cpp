@@ -31,13 +31,12 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
       SettingSpec::integer("photons_per_pass", 100000, 1, 1000000000000,
                            "photons emitted per pass"),
       SettingSpec::real("initial_radius", 0.01, 1e-7, 1.0,
-                        "starting gather radius, as a fraction of the scene's bounding radius"),
+                        "starting gather radius, as a fraction of the scene's bounding-sphere "
+                        "radius"),
       SettingSpec::real("alpha", 2.0 / 3.0, 0.01, 0.99,
                         "fraction of each pass's photons kept: r' = r sqrt((N + alpha M) / "
                         "(N + M))"),
-      SettingSpec::integer("max_bounces", 64, -1, 1000000,
-                           "scattering events per photon path and camera specular chain; -1 = "
-                           "unlimited"),
+      max_bounces_setting("photon path and per camera specular chain"),
   };
   info.pass_unit = "pass (visible points and a photon pass)";
   info.stress_budget = {{{"photons_per_pass", "5000"}}, 32};

@@ -27,29 +27,35 @@ AlgorithmInfo Radiosity::info() {
                     Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::Instancing};
   info.settings = {
       SettingSpec::choice("solver", "progressive", {"progressive", "hierarchical"},
-                          "progressive: shoot the patch with the most unshot power next; "
-                          "hierarchical: links between hierarchy nodes, BF refinement"),
+                          "progressive refinement shooting (Cohen, Chen, Wallace & Greenberg "
+                          "1988) or hierarchical radiosity (Hanrahan, Salzman & Aupperle 1991)"),
       SettingSpec::integer("patches", 256, 1, 4000000,
-                           "target patches per surface side; surfaces split by area"),
+                           "target patches per surface side: every surface is split (4 ways per "
+                           "level, at most 9 levels) until its pieces are at most (total area of "
+                           "one side) / patches"),
       SettingSpec::integer("samples_per_pair", 4, 1, 4096,
-                           "form-factor samples per pair: progressive rays per shot = this × "
-                           "patches; hierarchical point pairs per link"),
+                           "progressive: rays per shooting step = this × the patch count, so an "
+                           "average receiver gets about this many hits; hierarchical: point "
+                           "pairs per link"),
       SettingSpec::integer("shots_per_pass", 64, 1, 100000000,
                            "progressive: shooting steps per pass"),
       SettingSpec::real("refinement_epsilon", 0.05, 0.0, 1e9,
-                        "hierarchical: refine a link while it carries more than this × the "
-                        "mean emitted power per patch"),
+                        "hierarchical: a link is refined while it carries more than ε × "
+                        "(emitted power / patch count)"),
       SettingSpec::real("convergence_threshold", 1e-3, 0.0, 1.0,
-                        "stop solving once the residual (unshot power) is at most this "
-                        "fraction of its initial value"),
+                        "the solver stops once its residual is at most this fraction of the "
+                        "initial one"),
       SettingSpec::boolean("ambient_correction", false,
-                           "add Cohen's ambient term (unshot light) to the displayed radiosity"),
+                           "progressive: show B + ρ·ambient, Cohen et al.'s estimate of the "
+                           "light not yet shot (eq. 7)"),
       SettingSpec::choice("display", "flat", {"flat", "interpolated"},
-                          "flat: the patch's radiosity; interpolated: bilinear/barycentric "
-                          "between area-weighted vertex averages"),
+                          "flat: the patch's B; interpolated: barycentric (triangles) or "
+                          "bilinear (sphere cells) between vertex values, each the area-weighted "
+                          "mean of the patches around it"),
       SettingSpec::boolean("direct_lighting", false,
-                           "direct light per pixel by light sampling; patches give only the "
-                           "indirect light"),
+                           "per-pixel direct light (one light sample and shadow ray per pixel "
+                           "sample, as the path tracer's next-event estimation) plus Le, and "
+                           "only the patches' indirect part B − E − B_direct"),
       SettingSpec::integer("point_light_samples", 16, 1, 65536,
                            "shadow rays per patch and point light"),
   };

@@ -36,19 +36,20 @@ AlgorithmInfo WhittedRayTracer::info() {
                            "most specular bounces (reflections and refractions) along a branch "
                            "of the ray tree; 0 traces camera rays only"),
       SettingSpec::real("min_contribution", 1e-3, 0.0, 1.0,
-                        "a reflected or refracted ray whose accumulated weight (max channel of "
-                        "the product of the reflectance and Fresnel factors above it) is below "
-                        "this, or zero, is not traced"),
+                        "a reflected or refracted ray whose accumulated weight (the max channel "
+                        "of the product of the reflectance and Fresnel factors above it) is "
+                        "below this, or zero, is not traced"),
       SettingSpec::choice("light_sampling", "stratified", {"grid", "random", "stratified"},
-                          "points on each area emitter: grid = k×k cell centres, the same every "
-                          "pass; random = independent uniform points; stratified = one jittered "
-                          "point per k×k cell"),
+                          "the points on each area emitter: grid = centres of k×k cells, the "
+                          "same every pass; random = independent uniform points; stratified = "
+                          "one uniform point per k×k cell, fresh every pass"),
       SettingSpec::integer("light_samples", 4, 1, 65536,
-                           "points per area emitter per shading point; a perfect square k² for "
-                           "grid and stratified"),
+                           "points per area emitter per shading point; must be a perfect square "
+                           "k² for grid and stratified (any other value is an error naming the "
+                           "nearest squares)"),
       SettingSpec::real("ambient", 0.0, 0.0, 1e6,
-                        "non-physical stand-in for indirect light: diffuse surfaces add "
-                        "ambient × albedo (radiance)"),
+                        "non-physical stand-in for indirect light: a diffuse surface of albedo "
+                        "ρ adds ambient·ρ (radiance)"),
   };
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;
