@@ -267,7 +267,35 @@ std::string describe_json_value(const json& value) {
   return "an invalid value";
 }
 
+// Refuses arrays and objects nested deeper than kMaxJsonNesting before the parser sees them:
+// a DOM path per open level would make a file of a hundred thousand nested objects take
+// seconds and gigabytes to refuse. One linear scan, outside strings (and their escapes).
+void check_json_nesting(std::string_view text, const std::string& file) {
+  size_t depth = 0;
+  bool in_string = false;
+  for (size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (c == '\\') {
+        ++i;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonNesting)
+        throw InputError(file, line_column(text, i),
+                         "arrays and objects nested more than " + std::to_string(kMaxJsonNesting) +
+                             " levels deep (no gibench file needs more than a few)");
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+}
+
 json parse_json_text(std::string_view text, const std::string& file) {
+  check_json_nesting(text, file);
   StrictDomBuilder builder;
   const char* begin = text.data();
   const bool ok = json::sax_parse(begin, begin + text.size(), &builder);

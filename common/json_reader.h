@@ -69,6 +69,10 @@ std::string describe_json_value(const nlohmann::json& value);
 // character at which the parser noticed the error (the start of an overflowing number).
 nlohmann::json parse_json_text(std::string_view text, const std::string& file);
 
+// parse_json_text refuses arrays and objects nested deeper than this (an InputError at the
+// line:column of the first one too deep), in one linear pass before parsing.
+inline constexpr size_t kMaxJsonNesting = 64;
+
 // The whole file, or nullopt with `why` set (missing, a directory, unreadable).
 std::optional<std::string> try_read_text_file(const std::filesystem::path& path,
                                               std::string* why = nullptr);

@@ -4,7 +4,9 @@
 
 #include <fmt/format.h>
 
+#include <cfloat>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 #include <unordered_map>
 
@@ -33,9 +35,42 @@ bool is_index_warning(const std::string& line) {
          line.find("invalid vertex index") != std::string::npos;
 }
 
+// tinyobjloader reads a number it cannot parse ("nan", "inf", "1e999", "1,5") as 0 and says
+// nothing, which would silently move a vertex. Every number of every v, vn and vt line is
+// therefore read here first: it must be a finite number written out in full, or the line is
+// an error that names its line and the text.
+void check_obj_numbers(std::string_view text, const std::string& file) {
+  size_t line_number = 0;
+  size_t start = 0;
+  while (start <= text.size()) {
+    size_t end = text.find('\n', start);
+    if (end == std::string_view::npos) end = text.size();
+    ++line_number;
+    std::string line(text.substr(start, end - start));
+    start = end + 1;
+    if (const size_t comment = line.find('#'); comment != std::string::npos) line.resize(comment);
+    std::istringstream words(line);
+    std::string keyword;
+    if (!(words >> keyword) || (keyword != "v" && keyword != "vn" && keyword != "vt")) continue;
+    std::string word;
+    while (words >> word) {
+      const char* first = word.c_str();
+      char* last = nullptr;
+      const double value = std::strtod(first, &last);
+      // Meshes hold single precision: a double beyond its range would become infinite.
+      if (last != first + word.size() || !(std::fabs(value) <= FLT_MAX))
+        throw InputError(file, fmt::format("line {}", line_number),
+                         fmt::format("'{}' in a '{}' line is not a finite number (meshes are "
+                                     "single precision: |x| <= 3.4e38)",
+                                     word, keyword));
+    }
+  }
+}
+
 }  // namespace
 
 ObjMesh parse_obj_mesh(std::string_view text, const std::string& file) {
+  check_obj_numbers(text, file);
   tinyobj::attrib_t attrib;
   std::vector<tinyobj::shape_t> shapes;
   std::vector<tinyobj::material_t> materials;

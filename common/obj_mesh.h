@@ -21,8 +21,10 @@ struct ObjMesh {
 // compacted to those the faces use. Zero-area triangles are kept: the scene loader filters
 // every mesh the same way.
 //
-// Errors are InputError(file, "", ...): tinyobjloader's own parse errors, face indices out of
-// range, non-finite coordinates, zero-length or non-finite normals, or no faces at all.
+// Errors are InputError(file, where, ...): a number in a v, vn or vt line that is not a
+// finite number written out in full (where = "line N"; tinyobjloader would read it as 0),
+// tinyobjloader's own parse errors, face indices out of range, zero-length normals, or no
+// faces at all.
 ObjMesh parse_obj_mesh(std::string_view text, const std::string& file);
 
 }  // namespace gibench

@@ -16,6 +16,7 @@
 #include "common/accel.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/json_reader.h"
 #include "common/metrics.h"
 #include "common/reference_noise.h"
 #include "common/stopwatch.h"
@@ -99,10 +100,10 @@ std::pair<json, json> budget_outcome(const Budget& budget,
 }
 
 std::optional<json> read_json_file(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) return std::nullopt;
+  const std::optional<std::string> text = try_read_text_file(file);
+  if (!text) return std::nullopt;
   try {
-    return json::parse(in);
+    return parse_json_text(*text, file.string());
   } catch (const std::exception&) {
     return std::nullopt;  // a torn or corrupt file counts as absent
   }

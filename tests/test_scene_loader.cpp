@@ -261,6 +261,24 @@ TEST(SceneSyntax, OverflowingNumberPointsAtTheNumber) {
   EXPECT_CONTAINS(e.detail(), "-1e999");
 }
 
+TEST(SceneSyntax, DeepNestingIsRefusedAtItsPosition) {
+  // A hundred thousand nested objects are refused by one linear scan before parsing (they
+  // once took 17 s and 11.5 GB), at the first level too deep.
+  std::string deep = "{\"format\": 1,\n \"a\": ";
+  for (int i = 0; i < 100000; ++i) deep += "{\"a\":";
+  const InputError e = error_of_text(deep);
+  EXPECT_EQ(e.where(), "2:" + std::to_string(7 + 5 * (kMaxJsonNesting - 1)));
+  EXPECT_CONTAINS(e.detail(), "nested more than 64 levels");
+  // The limit itself is fine, and brackets inside strings do not count.
+  std::string at_limit = "[", over_limit = "[";
+  for (size_t i = 1; i < kMaxJsonNesting; ++i) at_limit += "[";
+  at_limit += "\"[[[{{{\\\"[\"";
+  for (size_t i = 0; i < kMaxJsonNesting; ++i) at_limit += "]";
+  EXPECT_NO_THROW(parse_json_text(at_limit, "deep.json"));
+  for (size_t i = 0; i < kMaxJsonNesting; ++i) over_limit += "[";
+  EXPECT_THROW(parse_json_text(over_limit, "deep.json"), InputError);
+}
+
 TEST(SceneSyntax, DuplicateKeyIsAnError) {
   const InputError e = error_of_text(
       R"({"format": 1, "materials": {"white": {"type": "diffuse", "albedo": [1, 1, 1],
@@ -760,6 +778,45 @@ TEST(SceneMeshes, ObjErrorsNameTheObjFile) {
     } catch (const InputError& e) {
       EXPECT_EQ(e.file(), "m.obj");
     }
+  }
+}
+
+TEST(SceneMeshes, ObjNumbersThatAreNotFiniteNameTheirLine) {
+  // tinyobjloader reads these as 0 without a word; each must be an error naming the line.
+  for (const char* number :
+       {"nan", "NaN", "-nan", "inf", "-inf", "infinity", "1e999", "1e39", "1,5", "0x", "two"}) {
+    for (const char* keyword : {"v", "vn", "vt"}) {
+      SCOPED_TRACE(std::string(keyword) + " " + number);
+      const std::string line = std::string(keyword) + " 0.5 " + number + " 0";
+      const std::string text = "v 0 0 0\nv 1 0 0\nv 0 1 0\n" + line + "\nf 1 2 3\n";
+      try {
+        parse_obj_mesh(text, "m.obj");
+        FAIL() << "accepted";
+      } catch (const InputError& e) {
+        EXPECT_EQ(e.file(), "m.obj");
+        EXPECT_EQ(e.where(), "line 4");
+        EXPECT_CONTAINS(e.detail(), std::string("'") + number + "'");
+      }
+    }
+  }
+  // Finite spellings, a comment and a line that is not a vertex are fine.
+  EXPECT_EQ(parse_obj_mesh("v 0 0 0 # a corner\nv 1e0 0 0\nv 0 +1. -0\nvt 0.5 1\n"
+                           "o nan\nf 1 2 3\n",
+                           "m.obj")
+                .mesh.triangles.size(),
+            1u);
+  // Through a scene file, the message names the OBJ, its line and the JSON path.
+  TempDir dir;
+  dir.write("bad.obj", "v 0 0 0\nv nan 1 0\nv 1 0 0\nf 1 2 3\n");
+  json j = base_scene();
+  j["shapes"] = json::array({{{"type", "mesh"}, {"material", "white"}, {"file", "bad.obj"}}});
+  const fs::path scene_file = dir.write("scene.json", j.dump());
+  try {
+    load_scene(scene_file);
+    FAIL() << "expected an InputError";
+  } catch (const InputError& e) {
+    EXPECT_CONTAINS(e.what(), "bad.obj: line 2: 'nan'");
+    EXPECT_CONTAINS(e.what(), "shapes[0].file");
   }
 }
 
