@@ -14,7 +14,14 @@ add_library(gibench_harness STATIC
   matrix_ranking.cpp
   matrix_runner.cpp
   reference_command.cpp
+  reference_exr.cpp
   reference_store.cpp
+  pinned_reference.cpp
+  pin_maker.cpp
+  pin_verification.cpp
+  pin_commands.cpp
+  closed_form_reference.cpp
+  reference_config.cpp
   slurm_command.cpp
   slurm_manifest.cpp
   slurm_script.cpp
@@ -41,6 +48,7 @@ target_link_libraries(gibench_harness PUBLIC gibench_algorithms gibench_common g
 add_executable(gibench main.cpp)
 target_link_libraries(gibench PRIVATE gibench_harness gibench_warnings)
 target_compile_definitions(gibench PRIVATE GIBENCH_DEFAULT_SCENES_DIR="scenes"
-                           GIBENCH_SOURCE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes")
+                           GIBENCH_SOURCE_SCENES_DIR="${PROJECT_SOURCE_DIR}/scenes"
+                           GIBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The binary lands at the top of the build tree: build/gibench.
 set_target_properties(gibench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

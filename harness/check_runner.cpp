@@ -117,6 +117,7 @@ class CaseRunner {
       request.resolution = c.resolution;
       request.seed = suite_.reference_seed;
       request.threads = options_.threads;
+      request.pinned_folder = suite_.reference_pinned_folder;
       const Reference reference = obtain_reference(request, options_.store);
       const SceneView view(scene);
 

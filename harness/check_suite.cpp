@@ -6,6 +6,7 @@
 #include "common/input_error.h"
 #include "common/json_reader.h"
 #include "common/settings.h"
+#include "harness/reference_config.h"
 
 namespace gibench {
 
@@ -86,9 +87,12 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
   }
   if (auto reference = top.optional("reference")) {
     JsonObject r = reference->as_object();
-    suite.reference_samples =
-        static_cast<uint64_t>(r.get_int_or("samples", 4096, Range::closed(1, 1 << 24)));
-    suite.reference_seed = static_cast<uint64_t>(r.get_int_or("seed", 0, Range::at_least(0.0)));
+    suite.reference_pinned_folder = read_pinned_reference_folder(r, base_folder);
+    if (!suite.reference_pinned_folder) {
+      suite.reference_samples =
+          static_cast<uint64_t>(r.get_int_or("samples", 4096, Range::closed(1, 1 << 24)));
+      suite.reference_seed = static_cast<uint64_t>(r.get_int_or("seed", 0, Range::at_least(0.0)));
+    }
     r.finish();
   }
 

@@ -69,6 +69,9 @@ struct CheckSuite {
   std::filesystem::path baselines;  // resolved baseline file
   uint64_t reference_samples = 4096;
   uint64_t reference_seed = 0;
+  // "reference": {"pinned": FOLDER}: every case's pinned reference (docs/references.md),
+  // resolved against the suite's folder; reference_samples and _seed do not apply.
+  std::optional<std::filesystem::path> reference_pinned_folder;
   std::vector<CheckCase> cases;
   nlohmann::json source;  // as read
 };

@@ -5,9 +5,12 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "harness/check_runner.h"
 #include "harness/matrix_runner.h"
+#include "harness/pin_maker.h"
+#include "harness/pin_verification.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 #include "harness/slurm_command.h"
@@ -30,6 +33,15 @@ int render_command(const RenderRequest& request, const RenderOutputOptions& outp
 int reference_command(const ReferenceRequest& request,
                       const std::optional<std::filesystem::path>& store_option,
                       const std::optional<std::filesystem::path>& external);
+
+// `gibench reference --pin`: make a pinned reference (docs/references.md).
+int pin_command(const PinRequest& request);
+
+// `gibench reference --verify`: render every pin in `pinned_folder` (or the pins of `scenes`)
+// afresh and test it against the pinned image. Exit code 1 when any pin disagrees.
+int verify_pins_command(const std::filesystem::path& pinned_folder,
+                        const std::vector<std::filesystem::path>& scenes,
+                        const VerifyOptions& options);
 
 // `gibench matrix`: the benchmark matrix from a configuration file or the embedded default.
 // Exit code 1 when any cell failed.

@@ -13,6 +13,9 @@
 #ifndef GIBENCH_SOURCE_SCENES_DIR
 #define GIBENCH_SOURCE_SCENES_DIR "scenes"
 #endif
+#ifndef GIBENCH_SOURCE_DIR
+#define GIBENCH_SOURCE_DIR "."
+#endif
 #ifndef GIBENCH_DEFAULT_SCENES_DIR
 #define GIBENCH_DEFAULT_SCENES_DIR "scenes"
 #endif
@@ -56,26 +59,72 @@ int main(int argc, char** argv) {
 
   // reference
   ReferenceRequest reference_request;
+  std::vector<std::string> reference_scenes;
   std::string reference_resolution;
   std::vector<std::string> reference_set_values;
   std::string store_text, external_text;
+  std::string pinned_dir_text = std::string(GIBENCH_SOURCE_SCENES_DIR) + "/references";
+  bool make_pin = false, verify_pins = false;
+  PinRequest pin_request;
+  VerifyOptions verify_options;
+  double verify_seconds = 0.0;
   CLI::App* reference = app.add_subcommand(
-      "reference", "Build (or reuse) a scene's high-sample reference in the reference store");
-  reference->add_option("--scene", reference_request.scene_file, "Scene file (JSON)")->required();
-  reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
-      ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
+      "reference",
+      "Build (or reuse) a scene's high-sample reference in the reference store; with --pin, "
+      "make a pinned reference; with --verify, re-verify the pinned references");
+  reference->add_option("--scene", reference_scenes,
+                        "Scene file (JSON); with --verify, repeatable and optional");
+  auto* reference_spp_option =
+      reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
+          ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
   reference->add_option("--resolution", reference_resolution, "WIDTHxHEIGHT");
-  reference->add_option("--seed", reference_request.seed, "Random seed")
-      ->check(CLI::NonNegativeNumber);
+  auto* reference_seed_option =
+      reference->add_option("--seed", reference_request.seed, "Random seed")
+          ->check(CLI::NonNegativeNumber);
   reference->add_option("--threads", reference_request.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
-  reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value");
-  reference->add_option("--store", store_text,
-                        "Store folder (default $GIBENCH_STORE, else $XDG_CACHE_HOME/gibench, "
-                        "else ~/.cache/gibench)");
-  reference->add_flag("--force", reference_request.force_rebuild, "Rebuild even if stored");
-  reference->add_option("--external", external_text,
-                        "Import this EXR (from another renderer) as the reference");
+  auto* reference_set_option =
+      reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value");
+  auto* store_option =
+      reference->add_option("--store", store_text,
+                            "Store folder (default $GIBENCH_STORE, else $XDG_CACHE_HOME/gibench, "
+                            "else ~/.cache/gibench)");
+  auto* force_option =
+      reference->add_flag("--force", reference_request.force_rebuild, "Rebuild even if stored");
+  auto* external_option = reference->add_option(
+      "--external", external_text, "Import this EXR (from another renderer) as the reference");
+  auto* pin_option = reference->add_flag(
+      "--pin", make_pin, "Make a pinned reference in --pinned-dir (docs/references.md)");
+  auto* verify_option = reference->add_flag(
+      "--verify", verify_pins,
+      "Render the pinned references afresh and test them; exit 1 when one disagrees");
+  auto* pinned_dir_option = reference->add_option(
+      "--pinned-dir", pinned_dir_text, "Folder of pinned references (default scenes/references)");
+  auto* closed_form_option = reference->add_flag(
+      "--closed-form", pin_request.closed_form,
+      "With --pin: write the scene's exact closed-form image (the white furnace)");
+  auto* replace_option =
+      reference->add_flag("--replace", pin_request.replace, "With --pin: replace an existing pin");
+  auto* verify_time_option =
+      reference
+          ->add_option("--time", verify_seconds,
+                       "With --verify: render seconds per pin (default 10), shared by "
+                       "the seeds")
+          ->check(CLI::Range(1e-3, 1e7));
+  auto* verify_seeds_option =
+      reference
+          ->add_option("--seeds", verify_options.seeds,
+                       "With --verify: independent renders per pin (default 4)")
+          ->check(CLI::Range(size_t{1}, size_t{1024}));
+  pin_option->excludes(verify_option)->excludes(external_option)->excludes(force_option);
+  pin_option->excludes(store_option);
+  verify_option->excludes(external_option)->excludes(force_option)->excludes(store_option);
+  verify_option->excludes(reference_seed_option)->excludes(reference_set_option);
+  closed_form_option->needs(pin_option)->excludes(reference_spp_option);
+  closed_form_option->excludes(reference_set_option);
+  replace_option->needs(pin_option);
+  verify_time_option->needs(verify_option)->excludes(reference_spp_option);
+  verify_seeds_option->needs(verify_option);
 
   // matrix and merge
   std::string matrix_config_text, matrix_out = "out/matrix", shard_text, matrix_store_text;
@@ -187,10 +236,46 @@ int main(int argc, char** argv) {
       return render_command(request, output);
     }
     if (*reference) {
+      if (verify_pins) {
+        if (!reference_resolution.empty())
+          throw InputError("--resolution", reference_resolution,
+                           "--verify renders every pin at its own resolution");
+        const std::vector<std::filesystem::path> pinned_scenes(reference_scenes.begin(),
+                                                               reference_scenes.end());
+        if (!reference_spp_option->empty())
+          verify_options.samples_per_pixel = reference_request.samples_per_pixel;
+        else
+          verify_options.seconds = verify_time_option->empty() ? 10.0 : verify_seconds;
+        verify_options.threads = reference_request.threads;
+        verify_options.source_dir = GIBENCH_SOURCE_DIR;
+        return verify_pins_command(pinned_dir_text, pinned_scenes, verify_options);
+      }
+      if (reference_scenes.size() != 1)
+        throw InputError("--scene", "", "give exactly one scene file (several only with --verify)");
+      reference_request.scene_file = reference_scenes[0];
       if (!reference_resolution.empty())
         reference_request.resolution = parse_resolution(reference_resolution);
       for (const std::string& kv : reference_set_values)
         add_key_value(reference_request.settings, kv);
+      if (!pinned_dir_option->empty() && !make_pin)
+        throw InputError("--pinned-dir", pinned_dir_text, "applies only with --pin or --verify");
+      if (make_pin) {
+        if (reference_spp_option->empty() && !pin_request.closed_form)
+          throw InputError("--pin", "",
+                           "give --spp N (samples per pixel of the reference algorithm) or "
+                           "--closed-form");
+        pin_request.scene_file = reference_request.scene_file;
+        pin_request.resolution = reference_request.resolution;
+        pin_request.pinned_folder = pinned_dir_text;
+        pin_request.source_dir = GIBENCH_SOURCE_DIR;
+        if (!pin_request.closed_form)
+          pin_request.samples_per_pixel = reference_request.samples_per_pixel;
+        pin_request.seed = reference_request.seed;
+        pin_request.threads = reference_request.threads;
+        pin_request.settings = reference_request.settings;
+        pin_request.progress = true;
+        return pin_command(pin_request);
+      }
       std::optional<std::filesystem::path> store, external;
       if (!store_text.empty()) store = store_text;
       if (!external_text.empty()) external = external_text;

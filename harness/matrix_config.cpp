@@ -7,6 +7,7 @@
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
+#include "harness/reference_config.h"
 
 namespace gibench {
 
@@ -121,9 +122,12 @@ MatrixConfig parse_matrix_config(const json& root, const std::string& file,
 
   if (auto reference = top.optional("reference")) {
     JsonObject r = reference->as_object();
-    config.reference_samples =
-        static_cast<uint64_t>(r.get_int_or("samples", 1024, Range::closed(1, 1 << 24)));
-    config.reference_seed = static_cast<uint64_t>(r.get_int_or("seed", 0, Range::at_least(0.0)));
+    config.reference_pinned_folder = read_pinned_reference_folder(r, base_folder);
+    if (!config.reference_pinned_folder) {
+      config.reference_samples =
+          static_cast<uint64_t>(r.get_int_or("samples", 1024, Range::closed(1, 1 << 24)));
+      config.reference_seed = static_cast<uint64_t>(r.get_int_or("seed", 0, Range::at_least(0.0)));
+    }
     r.finish();
   }
   config.target_rel_mse = top.get_double_or("target_rel_mse", 1e-2, Range::greater_than(0.0));
@@ -131,6 +135,8 @@ MatrixConfig parse_matrix_config(const json& root, const std::string& file,
 
   config.source = root;
   config.source["scenes"] = resolved_scenes;
+  if (config.reference_pinned_folder)
+    config.source["reference"]["pinned"] = config.reference_pinned_folder->string();
   return config;
 }
 

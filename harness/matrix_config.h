@@ -29,6 +29,9 @@ struct MatrixConfig {
   std::vector<uint64_t> seeds;
   uint64_t reference_samples = 1024;
   uint64_t reference_seed = 0;
+  // "reference": {"pinned": FOLDER}: the scenes' pinned references (docs/references.md),
+  // resolved against the configuration's folder; reference_samples and _seed do not apply.
+  std::optional<std::filesystem::path> reference_pinned_folder;
   double target_rel_mse = 1e-2;  // for "time to target error"
   nlohmann::json source;         // the configuration as read, with scenes resolved
 };

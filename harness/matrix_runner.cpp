@@ -165,6 +165,7 @@ class MatrixRun {
     request.resolution = config_.resolution;
     request.seed = config_.reference_seed;
     request.threads = options_.threads;
+    request.pinned_folder = config_.reference_pinned_folder;
     return request;
   }
 
@@ -275,6 +276,7 @@ class MatrixRun {
           // Absolute, so `gibench report` finds it from any working directory.
           {"folder", fs::absolute(reference->folder).string()},
           {"key", reference->provenance.value("key", "")},
+          {"origin", reference_origin_name(reference->origin)},
           {"algorithm", reference->provenance["algorithm"].value("name", "")},
           {"samples_per_pixel", reference->provenance.value("passes", json(nullptr))},
           {"noise_mean_relative_standard_error",

@@ -12,10 +12,7 @@ int reference_command(const ReferenceRequest& request,
   const Reference ref =
       external ? import_external_reference(request.scene_file, request.resolution, *external, store)
                : obtain_reference(request, store);
-  const char* origin = ref.origin == Reference::Origin::Reused  ? "reused"
-                       : ref.origin == Reference::Origin::Built ? "built"
-                                                                : "imported";
-  std::printf("reference %s: %s\n", origin, ref.exr.string().c_str());
+  std::printf("reference %s: %s\n", reference_origin_name(ref.origin), ref.exr.string().c_str());
   if (!ref.rebuild_reason.empty())
     std::printf("  rebuilt because: %s\n", ref.rebuild_reason.c_str());
   const auto& noise = ref.provenance["noise_mean_relative_standard_error"];

@@ -13,6 +13,8 @@
 #include "common/content_hash.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "harness/pinned_reference.h"
+#include "harness/reference_exr.h"
 #include "harness/render_job.h"
 
 namespace gibench {
@@ -23,44 +25,6 @@ using nlohmann::json;
 namespace {
 
 constexpr int kStoreFormat = 1;
-
-struct LoadedImages {
-  RgbImage mean, variance;
-  bool has_variance = false;
-};
-
-// Mean and (if present) variance channels of an EXR; false with a reason when it is not a
-// readable RGB image.
-bool read_reference_exr(const fs::path& file, LoadedImages& out, std::string& reason) {
-  FloatImage image;
-  try {
-    image = read_image(file);
-  } catch (const std::exception& e) {
-    reason = e.what();
-    return false;
-  }
-  auto channel = [&](const std::string& name) -> int {
-    for (size_t c = 0; c < image.channel_names.size(); ++c)
-      if (image.channel_names[c] == name) return static_cast<int>(c);
-    return -1;
-  };
-  const int r = channel("R"), g = channel("G"), b = channel("B");
-  if (r < 0 || g < 0 || b < 0) {
-    reason = file.string() + " has no R, G and B channels";
-    return false;
-  }
-  const int vr = channel("variance.R"), vg = channel("variance.G"), vb = channel("variance.B");
-  out.has_variance = vr >= 0 && vg >= 0 && vb >= 0;
-  out.mean = RgbImage(image.width, image.height);
-  out.variance = RgbImage(image.width, image.height);
-  const size_t stride = image.channel_names.size();
-  for (size_t i = 0; i < out.mean.pixels.size(); ++i) {
-    const float* p = &image.pixels[i * stride];
-    out.mean.pixels[i] = dvec3(p[r], p[g], p[b]);
-    if (out.has_variance) out.variance.pixels[i] = dvec3(p[vr], p[vg], p[vb]);
-  }
-  return true;
-}
 
 // The stored reference in `folder` if it is intact and made for `key`; otherwise nothing,
 // with the reason.
@@ -99,10 +63,10 @@ std::optional<Reference> load_stored(const fs::path& folder, const std::string& 
         "(truncated or corrupt)";
     return std::nullopt;
   }
-  LoadedImages images;
+  ReferenceImages images;
   if (!read_reference_exr(ref.exr, images, reason)) return std::nullopt;
   ref.mean = std::move(images.mean);
-  ref.variance_of_mean = std::move(images.variance);
+  ref.variance_of_mean = std::move(images.variance_of_mean);
   ref.origin = Reference::Origin::Reused;
   return ref;
 }
@@ -195,13 +159,35 @@ fs::path reference_store_folder(const std::optional<fs::path>& option) {
   throw InputError("--store", "", "no store folder: give --store DIR or set GIBENCH_STORE");
 }
 
+const char* reference_origin_name(Reference::Origin origin) {
+  switch (origin) {
+    case Reference::Origin::Reused:
+      return "reused";
+    case Reference::Origin::Built:
+      return "built";
+    case Reference::Origin::Imported:
+      return "imported";
+    case Reference::Origin::Pinned:
+      return "pinned";
+  }
+  return "?";
+}
+
 ReferenceLookup look_up_reference(const ReferenceRequest& request, const fs::path& store) {
+  if (request.pinned_folder) {
+    Reference pin =
+        load_pinned_reference(request.scene_file, request.resolution, *request.pinned_folder);
+    const std::string key = pin.provenance["key"].get<std::string>();
+    return {key, std::move(pin)};
+  }
   const ReferencePlan plan = plan_reference(request, store);
   std::string reason;
   return {plan.key, load_stored(plan.folder, plan.key, reason)};
 }
 
 Reference obtain_reference(const ReferenceRequest& request, const fs::path& store) {
+  if (request.pinned_folder)
+    return load_pinned_reference(request.scene_file, request.resolution, *request.pinned_folder);
   const ReferencePlan plan = plan_reference(request, store);
   const std::string& algorithm = plan.algorithm;
   const json& identity = plan.identity;
@@ -272,7 +258,7 @@ Reference import_external_reference(const fs::path& scene_file,
                                     const std::optional<std::pair<int, int>>& resolution,
                                     const fs::path& exr, const fs::path& store) {
   const Scene scene = load_scene_for_render(scene_file, resolution);
-  LoadedImages images;
+  ReferenceImages images;
   std::string reason;
   if (!read_reference_exr(exr, images, reason)) throw InputError(exr.string(), "", reason);
   if (images.mean.width != scene.camera.width || images.mean.height != scene.camera.height)
@@ -293,7 +279,7 @@ Reference import_external_reference(const fs::path& scene_file,
   ref.provenance_file = ref.folder / "provenance.json";
   ref.origin = Reference::Origin::Imported;
   ref.mean = std::move(images.mean);
-  ref.variance_of_mean = std::move(images.variance);
+  ref.variance_of_mean = std::move(images.variance_of_mean);
   std::error_code ignored;
   fs::remove(ref.provenance_file, ignored);
   fs::create_directories(ref.folder);

@@ -27,6 +27,10 @@ struct ReferenceRequest {
   int threads = 0;
   std::map<std::string, std::string> settings;  // for the reference algorithm
   bool force_rebuild = false;
+  // When set, the reference is the pin of this scene in this folder (pinned_reference.h): it
+  // is loaded, never rendered, and samples_per_pixel, seed, settings and force_rebuild do not
+  // apply.
+  std::optional<std::filesystem::path> pinned_folder;
 };
 
 struct Reference {
@@ -34,22 +38,28 @@ struct Reference {
   nlohmann::json provenance;
   RgbImage mean;
   RgbImage variance_of_mean;  // zero where unknown (external references without it)
-  enum class Origin { Reused, Built, Imported } origin = Origin::Built;
+  // Pinned: committed to the repository (docs/references.md), never rebuilt.
+  enum class Origin { Reused, Built, Imported, Pinned } origin = Origin::Built;
   std::string rebuild_reason;  // why a stored reference was not reused, if one existed
 };
 
 // --store, else $GIBENCH_STORE, else $XDG_CACHE_HOME/gibench, else ~/.cache/gibench.
 std::filesystem::path reference_store_folder(const std::optional<std::filesystem::path>& option);
 
-// Reuses or renders the reference of a scene with its declared reference algorithm.
+// "reused", "built", "imported" or "pinned".
+const char* reference_origin_name(Reference::Origin origin);
+
+// Reuses or renders the reference of a scene with its declared reference algorithm; with
+// `pinned_folder` set, loads the scene's pin instead (load_pinned_reference's InputErrors).
 // InputError when that algorithm does not exist or cannot sample the scene's light paths.
 // Processes building the same reference at once (the tasks of a distributed run) take turns
 // on a lock file beside its folder: it is built once, and the others reuse it.
 Reference obtain_reference(const ReferenceRequest& request, const std::filesystem::path& store);
 
 // The store key of `request`'s reference (identical references share it) and the intact
-// stored reference, or nothing when it would have to be built. Same InputErrors as
-// obtain_reference; loads the scene, renders nothing.
+// stored reference, or nothing when it would have to be built (a pin, when `pinned_folder` is
+// set, is always there or an InputError). Same InputErrors as obtain_reference; loads the
+// scene, renders nothing.
 struct ReferenceLookup {
   std::string key;
   std::optional<Reference> stored;

@@ -3,8 +3,10 @@
 #include <tbb/info.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <ctime>
 #include <fstream>
+#include <set>
 #include <sstream>
 
 #include "algorithms/registry.h"
@@ -137,7 +139,18 @@ RenderOutcome run_render(const RenderRequest& request) {
                             : Budget::of_seconds(*request.budget.seconds);
   RenderSession session(view, entry.create(), request.threads);
   session.prepare(settings, request.seed);
-  session.run(budget, CheckpointSchedule::final_only());
+  if (request.progress && budget.kind == Budget::Kind::Samples) {
+    // About a hundred checkpoints, each reported: the same image as one call.
+    const uint64_t step = std::max<uint64_t>(1, (budget.samples + 99) / 100);
+    std::set<uint64_t> checkpoints;
+    for (uint64_t passes = step; passes < budget.samples; passes += step) checkpoints.insert(passes);
+    session.run(budget, CheckpointSchedule::at(checkpoints),
+                [&](const RenderProgress& now, const Film&) {
+                  request.progress(now.passes, budget.samples, now.render_seconds);
+                });
+  } else {
+    session.run(budget, CheckpointSchedule::final_only());
+  }
   const RenderProgress& progress = session.progress();
   outcome.film.emplace(session.take_film());
   const Film& film = *outcome.film;

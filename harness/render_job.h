@@ -3,6 +3,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -26,6 +27,9 @@ struct RenderRequest {
   uint64_t seed = 0;
   int threads = 0;  // 0: every hardware thread
   std::map<std::string, std::string> settings;
+  // Called after each of about a hundred steps of a sample budget (the passes so far, the
+  // budget, the render seconds so far); the steps add up to the same image as one call.
+  std::function<void(uint64_t, uint64_t, double)> progress;
 };
 
 struct RenderOutcome {

@@ -50,6 +50,7 @@ ReferenceRequest matrix_reference_request(const MatrixConfig& config, size_t sce
   request.resolution = config.resolution;
   request.seed = config.reference_seed;
   request.threads = threads;
+  request.pinned_folder = config.reference_pinned_folder;
   return request;
 }
 

@@ -81,3 +81,22 @@ set_tests_properties(stress PROPERTIES TIMEOUT 600)
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli_bad_input PROPERTIES TIMEOUT 300)
+
+# Pinned references (docs/references.md): making, finding and refusing pins, the closed form,
+# verification with its mutation check, the command line; then the committed pins: their
+# hashes (fast) and a short fresh verification of every one (`gibench reference --verify`).
+gibench_add_test(test_pinned_reference test_pinned_reference.cpp)
+target_link_libraries(test_pinned_reference PRIVATE gibench_harness)
+gibench_add_test(test_pin_verification test_pin_verification.cpp)
+target_link_libraries(test_pin_verification PRIVATE gibench_harness)
+gibench_add_test(test_committed_pins test_committed_pins.cpp)
+target_link_libraries(test_committed_pins PRIVATE gibench_harness)
+add_executable(pin_scale pin_scale.cpp)
+target_link_libraries(pin_scale PRIVATE gibench_harness gibench_warnings)
+add_test(NAME pin_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pin_cli_test.sh
+         $<TARGET_FILE:gibench> $<TARGET_FILE:pin_scale> ${PROJECT_SOURCE_DIR})
+set_tests_properties(pin_cli PROPERTIES TIMEOUT 300)
+add_test(NAME committed_pins_verify
+         COMMAND $<TARGET_FILE:gibench> reference --verify --time 4
+                 --pinned-dir ${PROJECT_SOURCE_DIR}/scenes/references)
+set_tests_properties(committed_pins_verify PROPERTIES TIMEOUT 300)

@@ -1,0 +1,235 @@
+#include "harness/pin_maker.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+#include "common/content_hash.h"
+#include "common/image_io.h"
+#include "common/input_error.h"
+#include "common/json_reader.h"
+#include "harness/closed_form_reference.h"
+#include "harness/pinned_reference.h"
+#include "harness/reference_exr.h"
+#include "harness/render_job.h"
+
+namespace gibench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::string format_duration(double seconds) {
+  const long s = static_cast<long>(seconds + 0.5);
+  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
+  return s >= 60 ? fmt::format("{}m{:02d}s", s / 60, s % 60) : fmt::format("{}s", s);
+}
+
+// Render progress on stderr: on a terminal one line that is rewritten, otherwise (a log
+// file, a batch job) one line per tenth of the budget.
+class ProgressLines {
+ public:
+  explicit ProgressLines(std::string label)
+      : label_(std::move(label)), terminal_(isatty(fileno(stderr)) != 0) {}
+
+  void report(uint64_t done, uint64_t total, double seconds) {
+    const uint64_t tenth = 10 * done / total;
+    if (!terminal_ && tenth == last_tenth_ && done < total) return;
+    last_tenth_ = tenth;
+    const double eta = seconds / static_cast<double>(done) * static_cast<double>(total - done);
+    std::fprintf(stderr, "%s%s: %llu/%llu passes (%.0f%%), %s, about %s left%s",
+                 terminal_ ? "\r\033[K" : "", label_.c_str(), static_cast<unsigned long long>(done),
+                 static_cast<unsigned long long>(total),
+                 100.0 * static_cast<double>(done) / static_cast<double>(total),
+                 format_duration(seconds).c_str(), format_duration(eta).c_str(),
+                 terminal_ && done < total ? "" : "\n");
+    std::fflush(stderr);
+  }
+
+ private:
+  std::string label_;
+  bool terminal_;
+  uint64_t last_tenth_ = 0;
+};
+
+// One sample of `value` in every pixel: the EXR then holds exactly `value` with zero
+// variance (a single sample has no spread, common/film.h).
+Film constant_film(int width, int height, const dvec3& value) {
+  Film film(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      PixelAccumulator& p = film.pixel(x, y);
+      for (int c = 0; c < 3; ++c) p.sum[c] = value[c];
+      p.samples = 1;
+    }
+  }
+  return film;
+}
+
+json rgb(const dvec3& v) {
+  return json::array({v[0], v[1], v[2]});
+}
+
+// Deletes a half-written temporary folder unless it was moved into place.
+class TemporaryFolder {
+ public:
+  explicit TemporaryFolder(fs::path path) : path_(std::move(path)) {
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TemporaryFolder() {
+    std::error_code ignored;
+    if (!path_.empty()) fs::remove_all(path_, ignored);
+  }
+  TemporaryFolder(const TemporaryFolder&) = delete;
+  TemporaryFolder& operator=(const TemporaryFolder&) = delete;
+  const fs::path& path() const { return path_; }
+  void release() { path_.clear(); }
+
+ private:
+  fs::path path_;
+};
+
+void refuse_existing(const fs::path& folder) {
+  std::string made;
+  try {
+    const json p = load_json_file(folder / "provenance.json");
+    made = fmt::format(" (made with {} on {})", p["algorithm"].value("name", "?"),
+                       p["provenance"].value("started_at", "?"));
+  } catch (const std::exception&) {
+  }
+  throw InputError(folder.string(), "",
+                   "a pinned reference is already there" + made +
+                       "; pass --replace to make it again (the old one is replaced only once "
+                       "the new one is complete)");
+}
+
+// Moves the finished temporary folder to `folder`, replacing what is there when allowed.
+void install(TemporaryFolder& temporary, const fs::path& folder, bool replace) {
+  if (!fs::exists(folder)) {
+    fs::rename(temporary.path(), folder);
+    temporary.release();
+    return;
+  }
+  if (!replace) refuse_existing(folder);  // appeared while we rendered
+  const fs::path old =
+      folder.parent_path() / fmt::format(".{}.replaced-{}", folder.filename().string(), getpid());
+  fs::remove_all(old);
+  fs::rename(folder, old);
+  fs::rename(temporary.path(), folder);
+  temporary.release();
+  fs::remove_all(old);
+}
+
+}  // namespace
+
+Reference make_pin(const PinRequest& request) {
+  const auto start = Clock::now();
+  if (request.closed_form == request.samples_per_pixel.has_value())
+    throw InputError("gibench reference --pin", "",
+                     "give exactly one of --spp N (render the reference algorithm) and "
+                     "--closed-form");
+  if (request.closed_form && !request.settings.empty())
+    throw InputError("--set", request.settings.begin()->first,
+                     "a closed-form pin has no algorithm settings");
+  const Scene scene = load_scene_for_render(request.scene_file, request.resolution);
+  const int width = scene.camera.width, height = scene.camera.height;
+  const fs::path folder =
+      request.pinned_folder / pin_folder_name(request.scene_file, width, height);
+  if (fs::exists(folder) && !request.replace) refuse_existing(folder);
+  const std::string content_hash = scene_content_hash(scene);
+  const std::string scene_path = recorded_scene_path(request.scene_file, request.source_dir);
+
+  json provenance;
+  json identity = {{"pinned", true}, {"scene_content_hash", content_hash}};
+  std::optional<Film> film;
+  if (request.closed_form) {
+    const auto compute_start = Clock::now();
+    const ClosedFormImage image = white_furnace_closed_form(scene, request.scene_file);
+    film = constant_film(width, height, image.radiance);
+    provenance["provenance"] = provenance_context();
+    provenance["scene"] = {{"file", scene_path},
+                           {"file_hash_xxh3", hash_file(request.scene_file)},
+                           {"content_hash_xxh3", content_hash},
+                           {"name", scene.metadata.name}};
+    provenance["algorithm"] = {
+        {"name", "closed_form"},
+        {"closed_form", image.name},
+        {"formula", image.formula},
+        {"rho", rgb(image.albedo)},
+        {"Le", rgb(image.emission)},
+        {"L", rgb(image.radiance)},
+        {"note",
+         "exact with unlimited bounces; a path tracer with max_bounces = n converges to "
+         "Le (1 - rho^(n+1)) / (1 - rho), so compare with max_bounces = -1"}};
+    provenance["scene_reference_algorithm"] = scene.metadata.reference_algorithm;
+    provenance["passes"] = nullptr;
+    provenance["seed"] = nullptr;
+    provenance["resolution"] = {width, height};
+    provenance["time_seconds"] = {{"render", seconds_since(compute_start)}};
+    identity["algorithm"] = "closed_form";
+    identity["formula"] = image.formula;
+  } else {
+    RenderRequest render;
+    render.scene_file = request.scene_file;
+    render.algorithm = scene.metadata.reference_algorithm;
+    render.budget.samples_per_pixel = request.samples_per_pixel;
+    render.resolution = request.resolution;
+    render.seed = request.seed;
+    render.threads = request.threads;
+    render.settings = request.settings;
+    ProgressLines progress(pin_folder_name(request.scene_file, width, height) + " (" +
+                           render.algorithm + ")");
+    if (request.progress)
+      render.progress = [&progress](uint64_t done, uint64_t total, double seconds) {
+        progress.report(done, total, seconds);
+      };
+    RenderOutcome outcome = run_render(render);
+    if (outcome.failed)
+      throw std::runtime_error("the pin's render failed: " +
+                               outcome.record["failure"].get<std::string>());
+    film = std::move(outcome.film);
+    provenance = outcome.record;
+    provenance["scene"]["file"] = scene_path;
+    identity["algorithm"] = provenance["algorithm"]["name"];
+    identity["settings"] = provenance["algorithm"]["settings"];
+    identity["samples_per_pixel"] = *request.samples_per_pixel;
+    identity["seed"] = request.seed;
+  }
+
+  TemporaryFolder temporary(request.pinned_folder /
+                            fmt::format(".{}.partial-{}", folder.filename().string(), getpid()));
+  const fs::path exr = temporary.path() / "reference.exr";
+  write_exr(exr, *film, ExrOptions{true});
+  ReferenceImages written;
+  std::string reason;
+  if (!read_reference_exr(exr, written, reason))
+    throw std::runtime_error("cannot read back " + exr.string() + ": " + reason);
+  const double noise = mean_relative_standard_error(written.mean, written.variance_of_mean);
+  identity["exr_hash_xxh3"] = hash_file(exr);
+
+  provenance["pinned"] = true;
+  provenance["pin_format"] = kPinFormat;
+  provenance["key"] = hash_bytes(identity.dump());
+  provenance["identity"] = identity;
+  provenance["scene_file"] = scene_path;
+  provenance["scene_content_hash"] = content_hash;
+  provenance["noise_mean_relative_standard_error"] = noise;
+  provenance["noise_floor_rel_mse"] = noise * noise;
+  provenance["exr_hash_xxh3"] = identity["exr_hash_xxh3"];
+  provenance["exr_bytes"] = fs::file_size(exr);
+  provenance["wall_seconds"] = seconds_since(start);
+  write_text_file_atomically(temporary.path() / "provenance.json", provenance.dump(2) + "\n");
+  install(temporary, folder, request.replace);
+  return read_pin_folder(folder);
+}
+
+}  // namespace gibench
