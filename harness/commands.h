@@ -37,10 +37,9 @@ int reference_command(const ReferenceRequest& request,
 // `gibench reference --pin`: make a pinned reference (docs/references.md).
 int pin_command(const PinRequest& request);
 
-// `gibench reference --verify`: render every pin in `pinned_folder` (or the pins of `scenes`)
-// afresh and test it against the pinned image. Exit code 1 when any pin disagrees.
-int verify_pins_command(const std::filesystem::path& pinned_folder,
-                        const std::vector<std::filesystem::path>& scenes,
+// `gibench reference --verify`: render the pins in `pinned_folder` that `selection` chooses
+// afresh and test each against its pinned image. Exit code 1 when any pin disagrees.
+int verify_pins_command(const std::filesystem::path& pinned_folder, const PinSelection& selection,
                         const VerifyOptions& options);
 
 // `gibench matrix`: the benchmark matrix from a configuration file or the embedded default.

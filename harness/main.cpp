@@ -73,11 +73,12 @@ int main(int argc, char** argv) {
       "Build (or reuse) a scene's high-sample reference in the reference store; with --pin, "
       "make a pinned reference; with --verify, re-verify the pinned references");
   reference->add_option("--scene", reference_scenes,
-                        "Scene file (JSON); with --verify, repeatable and optional");
+                        "Scene file (JSON); with --verify, repeatable: only these scenes' pins");
   auto* reference_spp_option =
       reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
           ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
-  reference->add_option("--resolution", reference_resolution, "WIDTHxHEIGHT");
+  reference->add_option("--resolution", reference_resolution,
+                        "WIDTHxHEIGHT; with --verify, only the pins at this resolution");
   auto* reference_seed_option =
       reference->add_option("--seed", reference_request.seed, "Random seed")
           ->check(CLI::NonNegativeNumber);
@@ -111,10 +112,11 @@ int main(int argc, char** argv) {
                        "With --verify: render seconds per pin (default 10), shared by "
                        "the seeds")
           ->check(CLI::Range(1e-3, 1e7));
+  size_t verify_seeds = 0;
   auto* verify_seeds_option =
       reference
-          ->add_option("--seeds", verify_options.seeds,
-                       "With --verify: independent renders per pin (default 4)")
+          ->add_option("--seeds", verify_seeds,
+                       "With --verify: independent renders per pin (default 4; 16 for sppm pins)")
           ->check(CLI::Range(size_t{1}, size_t{1024}));
   pin_option->excludes(verify_option)->excludes(external_option)->excludes(force_option);
   pin_option->excludes(store_option);
@@ -237,18 +239,18 @@ int main(int argc, char** argv) {
     }
     if (*reference) {
       if (verify_pins) {
+        PinSelection selection;
+        selection.scenes.assign(reference_scenes.begin(), reference_scenes.end());
         if (!reference_resolution.empty())
-          throw InputError("--resolution", reference_resolution,
-                           "--verify renders every pin at its own resolution");
-        const std::vector<std::filesystem::path> pinned_scenes(reference_scenes.begin(),
-                                                               reference_scenes.end());
+          selection.resolution = parse_resolution(reference_resolution);
+        if (!verify_seeds_option->empty()) verify_options.seeds = verify_seeds;
         if (!reference_spp_option->empty())
           verify_options.samples_per_pixel = reference_request.samples_per_pixel;
         else
           verify_options.seconds = verify_time_option->empty() ? 10.0 : verify_seconds;
         verify_options.threads = reference_request.threads;
         verify_options.source_dir = GIBENCH_SOURCE_DIR;
-        return verify_pins_command(pinned_dir_text, pinned_scenes, verify_options);
+        return verify_pins_command(pinned_dir_text, selection, verify_options);
       }
       if (reference_scenes.size() != 1)
         throw InputError("--scene", "", "give exactly one scene file (several only with --verify)");

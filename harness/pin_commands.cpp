@@ -23,14 +23,13 @@ int pin_command(const PinRequest& request) {
   return 0;
 }
 
-int verify_pins_command(const std::filesystem::path& pinned_folder,
-                        const std::vector<std::filesystem::path>& scenes,
+int verify_pins_command(const std::filesystem::path& pinned_folder, const PinSelection& selection,
                         const VerifyOptions& options) {
   // Every pin is checked (scene, content hash, EXR hash) before the first render, so bad
   // input stops the command at once rather than after minutes of rendering.
   std::vector<ResolvedPin> pins;
   for (const std::filesystem::path& folder :
-       pins_to_verify(pinned_folder, scenes, options.source_dir))
+       pins_to_verify(pinned_folder, selection, options.source_dir))
     pins.push_back(resolve_pin_for_verification(folder, options.source_dir));
   size_t disagreeing = 0;
   for (const ResolvedPin& resolved : pins) {

@@ -23,12 +23,6 @@ double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
-// SPPM's image mean after few passes sits below its limit (the gather radius still blurs
-// light out of the image and past silhouettes). Measured on caustic-point (docs/references.md,
-// "SPPM pins"): |relative difference| of the image mean of 4 seeds at 8-64 passes from a
-// pin of 10⁹ photons stayed within this; a 3 % scaled pin is far outside.
-constexpr double kSppmBiasAllowance = 0.005;
-
 struct MeanAndError {
   double mean = 0.0, standard_error = 0.0;
 };
@@ -59,6 +53,18 @@ RgbImage variance_of_mean_image(const Film& film) {
   return out;
 }
 
+// The |t| whose two-sided p-value under Student's t is that of |z| = kMeanZLimit under the
+// normal distribution (bisection: the p-value falls with |t|).
+double student_t_limit(double degrees_of_freedom) {
+  const double level = stats::normal_two_sided_p(kMeanZLimit);
+  double low = kMeanZLimit, high = 1e6;
+  for (int i = 0; i < 200; ++i) {
+    const double middle = 0.5 * (low + high);
+    (stats::student_t_two_sided_p(middle, degrees_of_freedom) > level ? low : high) = middle;
+  }
+  return high;
+}
+
 std::string setting_text(const json& value) {
   return value.is_string() ? value.get<std::string>() : value.dump();
 }
@@ -82,15 +88,14 @@ std::string PinVerdict::summary_line() const {
       seconds);
   line += fmt::format("pixels {} ({}), ", pixel_gate.measured,
                       pixel_test_applied ? pixel_gate.criterion : pixel_test_skipped_because);
+  const bool t = mean.degrees_of_freedom > 0;
   line += fmt::format(
-      "image mean {:.6g} vs pinned {:.6g} ({:+.3f} %, se {:.2g} by {} / {:.2g} pinned{}, z = "
-      "{:.2f}, |z| <= {:g})",
+      "image mean {:.6g} vs pinned {:.6g} ({:+.3f} %, se {:.2g} by {} / {:.2g} pinned, {} = "
+      "{:.2f}, |{}| <= {:.3g}{})",
       mean.fresh, mean.pinned, 100.0 * mean.relative_difference, mean.fresh_standard_error,
-      mean.fresh_error_source, mean.pinned_standard_error,
-      mean.bias_allowance > 0.0
-          ? fmt::format(", bias allowance {:g} %", 100.0 * mean.bias_allowance)
-          : std::string(),
-      mean.z, kMeanZLimit);
+      mean.fresh_error_source, mean.pinned_standard_error, t ? "t" : "z", mean.z, t ? "t" : "z",
+      mean.limit,
+      t ? fmt::format(" at {} degrees of freedom", mean.degrees_of_freedom) : std::string());
   return line;
 }
 
@@ -110,10 +115,11 @@ json PinVerdict::to_json() const {
                 {"fresh", mean.fresh},
                 {"fresh_standard_error", mean.fresh_standard_error},
                 {"fresh_error_source", mean.fresh_error_source},
-                {"bias_allowance", mean.bias_allowance},
+                {"fresh_film_standard_error", mean.fresh_film_standard_error},
                 {"relative_difference", mean.relative_difference},
                 {"z", mean.z},
-                {"z_limit", kMeanZLimit},
+                {"limit", mean.limit},
+                {"degrees_of_freedom", mean.degrees_of_freedom},
                 {"passed", mean.passed}}}};
   out["pixel_test"] = pixel_gate.record;
   out["pixel_test"]["passed"] = pixel_gate.passed;
@@ -122,32 +128,41 @@ json PinVerdict::to_json() const {
   return out;
 }
 
-std::vector<fs::path> pins_to_verify(const fs::path& pinned_folder,
-                                     const std::vector<fs::path>& scenes,
+std::vector<fs::path> pins_to_verify(const fs::path& pinned_folder, const PinSelection& selection,
                                      const fs::path& source_dir) {
   const std::vector<fs::path> all = list_pin_folders(pinned_folder);
   if (all.empty())
     throw InputError(pinned_folder.string(), "",
                      "holds no pinned references (folders with a provenance.json); make one "
                      "with `gibench reference --scene S --pin --spp N`");
-  if (scenes.empty()) return all;
+  std::vector<fs::path> wanted;
+  for (const fs::path& scene : selection.scenes)
+    wanted.push_back(fs::weakly_canonical(fs::absolute(scene)));
   std::vector<fs::path> chosen;
-  for (const fs::path& scene : scenes) {
-    const fs::path wanted = fs::weakly_canonical(fs::absolute(scene));
-    size_t found = 0;
-    for (const fs::path& folder : all) {
-      const Reference pin = read_pin_folder(folder);
-      if (fs::weakly_canonical(fs::absolute(pinned_scene_file(pin, source_dir))) == wanted) {
-        chosen.push_back(folder);
-        ++found;
-      }
-    }
-    if (found == 0)
-      throw InputError(scene.string(), "",
-                       "has no pinned reference in " + pinned_folder.string() +
-                           "; make one with `gibench reference --scene " + scene.string() +
-                           " --pin --spp N`");
+  std::vector<bool> scene_found(wanted.size(), false);
+  for (const fs::path& folder : all) {
+    const Reference pin = read_pin_folder(folder);
+    if (selection.resolution &&
+        *selection.resolution != std::make_pair(pin.mean.width, pin.mean.height))
+      continue;
+    const fs::path scene = fs::weakly_canonical(fs::absolute(pinned_scene_file(pin, source_dir)));
+    bool chosen_scene = wanted.empty();
+    for (size_t i = 0; i < wanted.size(); ++i)
+      if (wanted[i] == scene) chosen_scene = scene_found[i] = true;
+    if (chosen_scene) chosen.push_back(folder);
   }
+  const std::string at =
+      selection.resolution
+          ? fmt::format(" at {}x{}", selection.resolution->first, selection.resolution->second)
+          : std::string();
+  for (size_t i = 0; i < wanted.size(); ++i)
+    if (!scene_found[i])
+      throw InputError(selection.scenes[i].string(), "",
+                       "has no pinned reference" + at + " in " + pinned_folder.string() +
+                           "; make one with `gibench reference --scene " +
+                           selection.scenes[i].string() + " --pin --spp N`");
+  if (chosen.empty())
+    throw InputError(pinned_folder.string(), "", "holds no pinned reference" + at);
   return chosen;
 }
 
@@ -166,7 +181,6 @@ ResolvedPin resolve_pin_for_verification(const fs::path& folder, const fs::path&
 PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options) {
   if (options.samples_per_pixel.has_value() == options.seconds.has_value())
     throw InputError("gibench reference --verify", "", "give exactly one of --spp N and --time S");
-  if (options.seeds < 1) throw InputError("--seeds", "0", "give at least one seed");
   const Reference& pin = resolved.pin;
   const json& provenance = pin.provenance;
   PinVerdict verdict;
@@ -195,20 +209,25 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
   verdict.fresh_algorithm = info.name;
   // Passes that are independent samples give a film variance that is a variance of the mean.
   const bool film_variance_is_sound = info.pass_is_sample_per_pixel;
-  if (!film_variance_is_sound && options.seeds < 3)
-    throw InputError("--seeds", std::to_string(options.seeds),
-                     "a pin made with '" + info.name +
-                         "' is judged by the spread of the seeds' image means: give at least 3");
+  const size_t seed_count =
+      options.seeds.value_or(film_variance_is_sound ? kSeedsForFilmVariance : kSeedsForSpread);
+  if (seed_count < (film_variance_is_sound ? 1u : 3u))
+    throw InputError("--seeds", std::to_string(seed_count),
+                     film_variance_is_sound
+                         ? "give at least one seed"
+                         : "a pin made with '" + info.name +
+                               "' is judged by the spread of the seeds' image means: give at "
+                               "least 3");
 
   std::vector<Film> films;
   std::vector<double> seed_means;
   const auto start = Clock::now();
-  for (size_t k = 0; k < options.seeds; ++k) {
+  for (size_t k = 0; k < seed_count; ++k) {
     render.seed = pinned_seed + 1 + k;  // independent of the pin's own seed
     if (options.samples_per_pixel)
       render.budget.samples_per_pixel = options.samples_per_pixel;
     else
-      render.budget.seconds = *options.seconds / static_cast<double>(options.seeds);
+      render.budget.seconds = *options.seconds / static_cast<double>(seed_count);
     RenderOutcome outcome = run_render(render);
     if (outcome.failed)
       throw std::runtime_error("the fresh render of " + pin.folder.string() +
@@ -238,6 +257,7 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
   mean.pinned = pinned.mean;
   mean.pinned_standard_error = pinned.standard_error;
   mean.fresh = fresh.mean;
+  mean.fresh_film_standard_error = fresh.standard_error;
   if (film_variance_is_sound) {
     mean.fresh_standard_error = fresh.standard_error;
     mean.fresh_error_source = "film variance";
@@ -247,26 +267,28 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
     const double average = sum / static_cast<double>(seed_means.size());
     for (double m : seed_means) squares += (m - average) * (m - average);
     const double k = static_cast<double>(seed_means.size());
-    mean.fresh_standard_error = std::sqrt(squares / (k - 1.0) / k);
-    mean.fresh_error_source = fmt::format("spread of {} seeds", seed_means.size());
-    if (info.name == "sppm") mean.bias_allowance = kSppmBiasAllowance;
+    // The larger of the spread and the film's figure: with few seeds the spread can come out
+    // small by chance (docs/references.md, "SPPM pins", measured the two to agree).
+    const double spread = std::sqrt(squares / (k - 1.0) / k);
+    mean.fresh_standard_error = std::max(spread, mean.fresh_film_standard_error);
+    mean.fresh_error_source =
+        spread >= mean.fresh_film_standard_error
+            ? fmt::format("spread of {} seeds (film variance: {:.2g})", seed_means.size(),
+                          mean.fresh_film_standard_error)
+            : fmt::format("film variance (spread of {} seeds: {:.2g})", seed_means.size(), spread);
   }
   const double difference = mean.fresh - mean.pinned;
   mean.relative_difference = mean.pinned != 0.0 ? difference / std::fabs(mean.pinned) : difference;
-  const double excess =
-      std::max(0.0, std::fabs(difference) - mean.bias_allowance * std::fabs(mean.pinned));
   const double error = std::hypot(mean.fresh_standard_error, mean.pinned_standard_error);
-  mean.z = error > 0.0 ? std::copysign(excess / error, difference)
-                       : (excess > 0.0 ? std::copysign(INFINITY, difference) : 0.0);
-  if (film_variance_is_sound) {
-    mean.passed = std::fabs(mean.z) <= kMeanZLimit;
-  } else {
+  mean.z = error > 0.0 ? difference / error
+                       : (difference != 0.0 ? std::copysign(INFINITY, difference) : 0.0);
+  if (!film_variance_is_sound) {
     // The standard error itself comes from few seeds: Student's t with K − 1 degrees of
-    // freedom at the normal limit's two-sided level.
-    const double level = stats::normal_two_sided_p(kMeanZLimit);
-    mean.passed =
-        stats::student_t_two_sided_p(mean.z, static_cast<double>(options.seeds) - 1.0) > level;
+    // freedom, at the normal limit's two-sided level.
+    mean.degrees_of_freedom = seed_count - 1;
+    mean.limit = student_t_limit(static_cast<double>(mean.degrees_of_freedom));
   }
+  mean.passed = std::fabs(mean.z) <= mean.limit;
   return verdict;
 }
 

@@ -10,16 +10,17 @@
 //     many of its own. Each standard error bounds the channels of a pixel as perfectly
 //     correlated, se² = Σ_pixels ((σ_R + σ_G + σ_B) / 3)² / pixels², which can only widen it.
 //     For an algorithm whose passes are not independent samples (sppm: a film variance that
-//     is a rough noise figure, docs/algorithms.md), se_f is instead the spread of the seeds'
-//     image means, the pixel test is reported but does not decide, and a measured allowance
-//     for SPPM's bias at few passes is added to the band (docs/references.md records the
-//     measurement).
+//     is a rough noise figure, docs/algorithms.md), se_f is the larger of the spread of the
+//     seeds' image means and the film's figure, z is read as Student's t with K − 1 degrees
+//     of freedom, and the pixel test is reported but does not decide (docs/references.md,
+//     "SPPM pins", has the measurements behind this).
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harness/check_gate.h"
@@ -31,10 +32,15 @@ namespace gibench {
 struct VerifyOptions {
   std::optional<uint64_t> samples_per_pixel;  // passes per seed ...
   std::optional<double> seconds;              // ... or render seconds per pin, shared by the seeds
-  size_t seeds = 4;
+  // Independent renders per pin; by default kSeedsForFilmVariance, or kSeedsForSpread where
+  // the seeds' spread is the standard error.
+  std::optional<size_t> seeds;
   int threads = 0;
   std::filesystem::path source_dir;  // the repository, where the pins' scene paths start
 };
+
+inline constexpr size_t kSeedsForFilmVariance = 4;
+inline constexpr size_t kSeedsForSpread = 16;
 
 // |z| above this fails the image-mean test: a false alarm has probability 6e-5 per pin for
 // a normal statistic, and less with the standard errors' conservative bound.
@@ -43,9 +49,11 @@ inline constexpr double kMeanZLimit = 4.0;
 struct ImageMeanTest {
   double pinned = 0.0, pinned_standard_error = 0.0;
   double fresh = 0.0, fresh_standard_error = 0.0;
-  std::string fresh_error_source;  // "film variance" or "spread of K seeds"
-  double bias_allowance = 0.0;     // relative; 0 for unbiased algorithms
-  double z = 0.0;                  // after taking off the allowance
+  std::string fresh_error_source;  // "film variance", or "spread of K seeds" (or the film's)
+  double fresh_film_standard_error = 0.0;  // what the film variance says, either way
+  double z = 0.0;                          // (fresh − pinned) / sqrt(se_f² + se_p²)
+  double limit = kMeanZLimit;     // on |z|; Student's t quantile where se_f is a seed spread
+  size_t degrees_of_freedom = 0;  // of that t; 0 for a normal z
   double relative_difference = 0.0;
   bool passed = false;
 };
@@ -67,10 +75,17 @@ struct PinVerdict {
   nlohmann::json to_json() const;
 };
 
-// The pin folders to verify: every pin in `pinned_folder`, or those whose recorded scene is
-// one of `scenes`. InputError when `scenes` names a scene with no pin, or there are no pins.
+// Which pins to verify: those whose recorded scene is one of `scenes` (all when empty) at
+// `resolution` (any when none).
+struct PinSelection {
+  std::vector<std::filesystem::path> scenes;
+  std::optional<std::pair<int, int>> resolution;
+};
+
+// The pin folders in `pinned_folder` that `selection` chooses. InputError when a named scene
+// has no pin (at that resolution) or nothing is chosen.
 std::vector<std::filesystem::path> pins_to_verify(const std::filesystem::path& pinned_folder,
-                                                  const std::vector<std::filesystem::path>& scenes,
+                                                  const PinSelection& selection,
                                                   const std::filesystem::path& source_dir);
 
 // Checks the pin in `folder` the way a matrix would use it (its scene loads, its content hash

@@ -143,7 +143,8 @@ RenderOutcome run_render(const RenderRequest& request) {
     // About a hundred checkpoints, each reported: the same image as one call.
     const uint64_t step = std::max<uint64_t>(1, (budget.samples + 99) / 100);
     std::set<uint64_t> checkpoints;
-    for (uint64_t passes = step; passes < budget.samples; passes += step) checkpoints.insert(passes);
+    for (uint64_t passes = step; passes < budget.samples; passes += step)
+      checkpoints.insert(passes);
     session.run(budget, CheckpointSchedule::at(checkpoints),
                 [&](const RenderProgress& now, const Film&) {
                   request.progress(now.passes, budget.samples, now.render_seconds);

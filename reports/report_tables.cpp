@@ -156,7 +156,14 @@ std::string reference_table(const ReportData& data, size_t scene_index) {
     for (const auto& [key, value] : time.items())
       if (value.is_number()) seconds += value.get<double>();
   std::string out = "<table class=\"provenance\"><caption>Reference provenance</caption>";
+  // A pinned reference is committed to the repository (docs/references.md); the others
+  // live in the reference store.
+  out += row("origin", at({"pinned"}) == json(true)
+                           ? "pinned: committed to the repository (docs/references.md)"
+                           : "reference store");
   out += row("algorithm", text(at({"algorithm", "name"})));
+  if (at({"algorithm", "formula"}).is_string())
+    out += row("closed form", text(at({"algorithm", "formula"})));
   out += row("settings", text(at({"algorithm", "settings"})));
   out += row("samples per pixel", text(at({"passes"})));
   out += row("seed", text(at({"seed"})));
@@ -166,7 +173,7 @@ std::string reference_table(const ReportData& data, size_t scene_index) {
   out += row("built on", text(at({"provenance", "host"})) + ", " + text(at({"provenance", "cpu"})) +
                              ", " + text(at({"provenance", "started_at"})));
   out += row("scene content hash (xxh3)", text(at({"scene", "content_hash_xxh3"})));
-  out += row("store key", text(at({"key"})));
+  out += row(at({"pinned"}) == json(true) ? "pin key" : "store key", text(at({"key"})));
   out += row("mean relative standard error",
              format_number(json_number(p, "noise_mean_relative_standard_error")));
   out += "<tr><th>noise floor (relMSE)</th><td class=\"num\">" +

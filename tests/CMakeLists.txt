@@ -96,7 +96,6 @@ target_link_libraries(pin_scale PRIVATE gibench_harness gibench_warnings)
 add_test(NAME pin_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pin_cli_test.sh
          $<TARGET_FILE:gibench> $<TARGET_FILE:pin_scale> ${PROJECT_SOURCE_DIR})
 set_tests_properties(pin_cli PROPERTIES TIMEOUT 300)
-add_test(NAME committed_pins_verify
-         COMMAND $<TARGET_FILE:gibench> reference --verify --time 4
-                 --pinned-dir ${PROJECT_SOURCE_DIR}/scenes/references)
+add_test(NAME committed_pins_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/committed_pins_verify.sh
+         $<TARGET_FILE:gibench> $<TARGET_FILE:pin_scale> ${PROJECT_SOURCE_DIR})
 set_tests_properties(committed_pins_verify PROPERTIES TIMEOUT 300)

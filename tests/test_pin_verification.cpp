@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fstream>
+
 #include "common/input_error.h"
 #include "harness/pin_maker.h"
 #include "harness/pin_verification.h"
@@ -40,10 +42,11 @@ class PinVerificationTest : public ::testing::Test {
     r.closed_form = !spp;
     return make_pin(r);
   }
+  // `seeds` 0: the default for the pin's algorithm.
   VerifyOptions options(uint64_t spp, size_t seeds = 4) const {
     VerifyOptions o;
     o.samples_per_pixel = spp;
-    o.seeds = seeds;
+    if (seeds > 0) o.seeds = seeds;
     o.source_dir = root_;
     return o;
   }
@@ -101,6 +104,49 @@ TEST_F(PinVerificationTest, ThreePercentScaledPinFailsTheImageMeanNotThePixels) 
   EXPECT_TRUE(verify(made.folder, options(64)).agrees());
 }
 
+// SPPM's film variance is no variance of the mean: its pins are judged by the spread of 16
+// seeds' image means with Student's t, and the pixel test is reported without deciding.
+TEST_F(PinVerificationTest, SppmPinsAreJudgedBySeedSpread) {
+  const fs::path scene = root_ / "caustic.json";
+  std::ofstream(scene) << R"({"format": 1, "reference_algorithm": "sppm",
+    "camera": {"position": [0, 1, -3], "look_at": [0, 0.3, 0], "fov_y": 50,
+               "resolution": [16, 16]},
+    "materials": {"white": {"type": "diffuse", "albedo": [0.7, 0.7, 0.7]},
+                  "glass": {"type": "dielectric", "ior": 1.5}},
+    "shapes": [{"type": "quad", "material": "white",
+                "vertices": [[-2, 0, -2], [-2, 0, 2], [2, 0, 2], [2, 0, -2]]},
+               {"type": "sphere", "material": "glass", "center": [0, 0.5, 0], "radius": 0.4}],
+    "lights": [{"type": "point", "position": [0, 3, 0], "intensity": [10, 10, 10]}]})";
+  PinRequest request;
+  request.scene_file = scene;
+  request.pinned_folder = pins_;
+  request.source_dir = root_;
+  request.samples_per_pixel = 512;
+  request.settings["photons_per_pass"] = "10000";
+  const Reference made = make_pin(request);
+
+  const PinVerdict verdict = verify(made.folder, options(16, 0));
+  EXPECT_EQ(verdict.seeds.size(), kSeedsForSpread);
+  EXPECT_EQ(verdict.fresh_settings["settings"]["photons_per_pass"], 10000);  // the pin's own
+  EXPECT_FALSE(verdict.pixel_test_applied);
+  EXPECT_GT(verdict.pixel.tests, 0u);  // computed and reported all the same
+  EXPECT_EQ(verdict.mean.degrees_of_freedom, kSeedsForSpread - 1);
+  EXPECT_GT(verdict.mean.limit, kMeanZLimit);
+  EXPECT_NE(verdict.mean.fresh_error_source.find("16 seeds"), std::string::npos);
+  EXPECT_TRUE(verdict.agrees()) << verdict.summary_line();
+
+  // A pin 10 % low is caught (a 3 % one needs more photons than a unit test can afford:
+  // tests/committed_pins_verify.sh scales the shipped caustic pin by 0.97).
+  const fs::path broken = root_ / "broken" / made.folder.filename();
+  fs::create_directories(broken);
+  fs::copy(made.folder, broken, fs::copy_options::recursive);
+  scale_pin_image(broken, 0.9);
+  const PinVerdict low = verify(broken, options(16, 0));
+  EXPECT_FALSE(low.agrees()) << low.summary_line();
+
+  EXPECT_THROW(verify(made.folder, options(8, 2)), InputError);  // no spread from 2 seeds
+}
+
 TEST_F(PinVerificationTest, BadOptionsAndUnverifiablePinsAreInputErrors) {
   const fs::path scene = write_furnace(root_ / "furnace.json");
   const Reference made = pin(scene, 64);
@@ -112,8 +158,12 @@ TEST_F(PinVerificationTest, BadOptionsAndUnverifiablePinsAreInputErrors) {
   EXPECT_THROW(verify(made.folder, both), InputError);
 
   EXPECT_EQ(pins_to_verify(pins_, {}, root_), std::vector<fs::path>{made.folder});
-  EXPECT_EQ(pins_to_verify(pins_, {scene}, root_), std::vector<fs::path>{made.folder});
-  EXPECT_THROW(pins_to_verify(pins_, {write_furnace(root_ / "other.json")}, root_), InputError);
+  EXPECT_EQ(pins_to_verify(pins_, {{scene}, std::make_pair(8, 8)}, root_),
+            std::vector<fs::path>{made.folder});
+  EXPECT_THROW(pins_to_verify(pins_, {{scene}, std::make_pair(4, 4)}, root_), InputError);
+  EXPECT_THROW(pins_to_verify(pins_, {{}, std::make_pair(4, 4)}, root_), InputError);
+  EXPECT_THROW(pins_to_verify(pins_, {{write_furnace(root_ / "other.json")}, {}}, root_),
+               InputError);
   EXPECT_THROW(pins_to_verify(root_ / "empty", {}, root_), InputError);
 
   fs::remove(scene);

@@ -17,6 +17,7 @@
 #include "harness/pinned_reference.h"
 #include "harness/render_job.h"
 #include "pin_fixtures.h"
+#include "reports/report_writer.h"
 
 namespace gibench {
 namespace {
@@ -359,6 +360,10 @@ TEST_F(PinnedReferenceTest, MatrixCellsRecordThePinTheyWereMeasuredAgainst) {
   EXPECT_EQ(pinned["reference"]["origin"], "pinned");
   EXPECT_EQ(pinned["reference"]["folder"], fs::absolute(pins_ / "furnace-8x8").string());
   EXPECT_FALSE(fs::exists(options.store / "references"));  // nothing was rendered for it
+  // The report's reference table says where the reference came from.
+  const std::string html = read_text_file(write_report(options.out).file);
+  EXPECT_TRUE(contains(html, "pinned: committed to the repository")) << "no origin row";
+  EXPECT_TRUE(contains(html, "pin key"));
 
   // A scene without a pin stops the matrix before anything is written.
   FurnaceSpec other;
