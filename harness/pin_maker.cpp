@@ -3,13 +3,13 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cstdio>
 
 #include "common/content_hash.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
+#include "common/stopwatch.h"
 #include "harness/closed_form_reference.h"
 #include "harness/pinned_reference.h"
 #include "harness/reference_exr.h"
@@ -21,11 +21,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 std::string format_duration(double seconds) {
   const long s = static_cast<long>(seconds + 0.5);
@@ -132,7 +127,7 @@ void install(TemporaryFolder& temporary, const fs::path& folder, bool replace) {
 }  // namespace
 
 Reference make_pin(const PinRequest& request) {
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   if (request.closed_form == request.samples_per_pixel.has_value())
     throw InputError("gibench reference --pin", "",
                      "give exactly one of --spp N (render the reference algorithm) and "
@@ -152,7 +147,7 @@ Reference make_pin(const PinRequest& request) {
   json identity = {{"pinned", true}, {"scene_content_hash", content_hash}};
   std::optional<Film> film;
   if (request.closed_form) {
-    const auto compute_start = Clock::now();
+    const Stopwatch computing;
     const ClosedFormImage image = white_furnace_closed_form(scene, request.scene_file);
     film = constant_film(width, height, image.radiance);
     provenance["provenance"] = provenance_context();
@@ -174,7 +169,7 @@ Reference make_pin(const PinRequest& request) {
     provenance["passes"] = nullptr;
     provenance["seed"] = nullptr;
     provenance["resolution"] = {width, height};
-    provenance["time_seconds"] = {{"render", seconds_since(compute_start)}};
+    provenance["time_seconds"] = {{"render", computing.seconds()}};
     identity["algorithm"] = "closed_form";
     identity["formula"] = image.formula;
   } else {
@@ -226,7 +221,7 @@ Reference make_pin(const PinRequest& request) {
   provenance["noise_floor_rel_mse"] = noise * noise;
   provenance["exr_hash_xxh3"] = identity["exr_hash_xxh3"];
   provenance["exr_bytes"] = fs::file_size(exr);
-  provenance["wall_seconds"] = seconds_since(start);
+  provenance["wall_seconds"] = stopwatch.seconds();
   write_text_file_atomically(temporary.path() / "provenance.json", provenance.dump(2) + "\n");
   install(temporary, folder, request.replace);
   return read_pin_folder(folder);

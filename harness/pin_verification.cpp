@@ -2,12 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <chrono>
 #include <cmath>
 
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/statistics.h"
+#include "common/stopwatch.h"
 #include "harness/pinned_reference.h"
 #include "harness/render_job.h"
 
@@ -17,11 +17,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 struct MeanAndError {
   double mean = 0.0, standard_error = 0.0;
@@ -63,6 +58,30 @@ double student_t_limit(double degrees_of_freedom) {
     (stats::student_t_two_sided_p(middle, degrees_of_freedom) > level ? low : high) = middle;
   }
   return high;
+}
+
+// The pooled fresh film with each pixel's per-sample variance raised to the pin's where the
+// pin's is larger. The pin saw hundreds of times more samples, so its s² = n_pin · v_pin is the
+// better estimate of the same estimator's spread; a rare, bright path (a caustic that path
+// tracing finds once in thousands of samples) missed by a short fresh run leaves that run's
+// own s² far too small, and the Z-test then fails pixels that agree (docs/references.md,
+// "Heavy tails", measured on cornell-spheres).
+Film with_pinned_sample_variance(const Film& pooled, const Reference& pin, uint64_t pin_samples) {
+  Film out = pooled;
+  const double n_pin = static_cast<double>(pin_samples);
+  for (int y = 0; y < out.height(); ++y) {
+    for (int x = 0; x < out.width(); ++x) {
+      PixelAccumulator& p = out.pixel(x, y);
+      if (p.samples < 2) continue;
+      const double n = static_cast<double>(p.samples);
+      const dvec3 fresh = pooled.sample_variance(x, y);
+      for (int c = 0; c < 3; ++c) {
+        const double pinned = n_pin * pin.variance_of_mean.at(x, y)[c];
+        if (pinned > fresh[c]) p.sum_of_squares[c] = pinned * (n - 1.0) + p.sum[c] * p.sum[c] / n;
+      }
+    }
+  }
+  return out;
 }
 
 std::string setting_text(const json& value) {
@@ -192,7 +211,7 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
   render.scene_file = resolved.scene_file;
   render.resolution = std::make_pair(pin.mean.width, pin.mean.height);
   render.threads = options.threads;
-  uint64_t pinned_seed = 0;
+  uint64_t pinned_seed = 0, pinned_samples = 0;
   if (verdict.pinned_algorithm == "closed_form") {
     render.algorithm = provenance.value("scene_reference_algorithm", "path");
     // The closed form is the limit of unlimited bounces (closed_form_reference.h).
@@ -204,6 +223,8 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
     for (const auto& [key, value] : settings.items()) render.settings[key] = setting_text(value);
     if (provenance.value("seed", json()).is_number_unsigned())
       pinned_seed = provenance.at("seed").get<uint64_t>();
+    if (provenance.value("passes", json()).is_number_unsigned())
+      pinned_samples = provenance.at("passes").get<uint64_t>();
   }
   const AlgorithmInfo info = find_algorithm(render.algorithm).info();
   verdict.fresh_algorithm = info.name;
@@ -221,7 +242,7 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
 
   std::vector<Film> films;
   std::vector<double> seed_means;
-  const auto start = Clock::now();
+  const Stopwatch stopwatch;
   for (size_t k = 0; k < seed_count; ++k) {
     render.seed = pinned_seed + 1 + k;  // independent of the pin's own seed
     if (options.samples_per_pixel)
@@ -239,8 +260,10 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
         image_mean(mean_image(*outcome.film), RgbImage(pin.mean.width, pin.mean.height)).mean);
     films.push_back(std::move(*outcome.film));
   }
-  verdict.seconds = seconds_since(start);
-  const Film pooled = pool_films(films);
+  verdict.seconds = stopwatch.seconds();
+  const Film pooled = film_variance_is_sound && pinned_samples > 1
+                          ? with_pinned_sample_variance(pool_films(films), pin, pinned_samples)
+                          : pool_films(films);
 
   // Computed for every pin; it decides only where the film variance is a variance of the mean.
   const ConsistencyGateSpec spec;

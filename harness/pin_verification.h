@@ -3,7 +3,10 @@
 // scene afresh with independent seeds, and two tests compare that render with the pin.
 //
 //  1. The per-pixel Z-test of `gibench check` (gate_consistency.h) on the seeds' pooled film
-//     against the pin's mean and variance of the mean: it sees local errors.
+//     against the pin's mean and variance of the mean: it sees local errors. Each pixel's
+//     per-sample variance is the pin's (n_pin · v_pin) where that is larger than the fresh
+//     run's: the pin saw far more samples, and a short run that misses rare bright paths
+//     underestimates its own (docs/references.md, "Heavy tails").
 //  2. The image mean (over pixels and channels): the fresh mean μ_f against the pinned mean
 //     μ_p, z = (μ_f − μ_p) / sqrt(se_f² + se_p²). A global bias of 1–2 % moves every pixel a
 //     little, far less than one pixel's standard error, but the mean of W·H·3 values by

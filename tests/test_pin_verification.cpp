@@ -104,6 +104,33 @@ TEST_F(PinVerificationTest, ThreePercentScaledPinFailsTheImageMeanNotThePixels) 
   EXPECT_TRUE(verify(made.folder, options(64)).agrees());
 }
 
+// The spheres' caustics reach the path tracer through rare, bright paths: a short fresh run
+// misses most of them and its own per-pixel variance comes out far too small (at 16x16, 4 x
+// 256 spp against a 65,536-spp pin, 8 % of the pixel tests failed on unmodified code before
+// verify took the pin's per-sample variance where it is larger). Here the pin agrees, and a
+// 3 % error still fails (4 x 2,048 spp, so the image mean's standard error is well below 1 %).
+TEST_F(PinVerificationTest, HeavyTailedPixelsUseThePinsSampleVariance) {
+  PinRequest request;
+  request.scene_file = fs::path(GIBENCH_SCENES_DIR) / "cornell-spheres.json";
+  request.resolution = std::make_pair(16, 16);
+  request.pinned_folder = pins_;
+  request.source_dir = GIBENCH_SOURCE_DIR;
+  request.samples_per_pixel = 16384;
+  const Reference made = make_pin(request);
+  auto check = [&](const fs::path& folder) {
+    return verify_pin(resolve_pin_for_verification(folder, GIBENCH_SOURCE_DIR), options(2048));
+  };
+  const PinVerdict verdict = check(made.folder);
+  EXPECT_TRUE(verdict.agrees()) << verdict.summary_line();
+  const fs::path broken = root_ / "broken" / made.folder.filename();
+  fs::create_directories(broken);
+  fs::copy(made.folder, broken, fs::copy_options::recursive);
+  scale_pin_image(broken, 0.97);
+  const PinVerdict low = check(broken);
+  EXPECT_FALSE(low.agrees()) << low.summary_line();
+  EXPECT_FALSE(low.mean.passed) << low.summary_line();
+}
+
 // SPPM's film variance is no variance of the mean: its pins are judged by the spread of 16
 // seeds' image means with Student's t, and the pixel test is reported without deciding.
 TEST_F(PinVerificationTest, SppmPinsAreJudgedBySeedSpread) {
