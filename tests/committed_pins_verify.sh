@@ -2,7 +2,8 @@
 # A short `gibench reference --verify` of every pin committed in scenes/references
 # (docs/references.md, "Verifying pins"): each pin is rendered afresh by the current code and
 # must agree. Sample budgets rather than time budgets, so the run is the same on any machine:
-# about 4 M camera samples per path pin, 16 seeds × 4 passes per sppm pin. Then the mutation
+# about 4 M camera samples per Cornell pin, 4 x 256 spp per furnace (closed forms, unlimited
+# bounces), 16 seeds x 4 passes per sppm pin. Then the mutation
 # check on real data: the shipped caustic pin scaled by 0.97 must disagree (the unit tests
 # scale a small path pin; an sppm pin needs the shipped one's photons to show 3 %).
 # Usage: committed_pins_verify.sh PATH/TO/gibench PATH/TO/pin_scale SOURCE_DIR
@@ -18,8 +19,8 @@ source "$(dirname "${BASH_SOURCE[0]}")/cli_checks.sh"
 pins=$source_dir/scenes/references
 scenes=$source_dir/scenes
 verify=(reference --verify --pinned-dir "$pins")
-paths=(--scene "$scenes/cornell-box.json" --scene "$scenes/cornell-spheres.json"
-  --scene "$scenes/furnace.json")
+boxes=(--scene "$scenes/cornell-box.json" --scene "$scenes/cornell-spheres.json")
+furnaces=(--scene "$scenes/furnace.json" --scene "$scenes/check/furnace-rho09.json")
 start=$SECONDS
 
 verify_pass() {  # verify_pass OPTIONS...: the pins they choose must all agree
@@ -27,9 +28,9 @@ verify_pass() {  # verify_pass OPTIONS...: the pins they choose must all agree
   cat "$work/stdout"
   check "verify $* exits 0" [ "$status" -eq 0 ]
 }
-verify_pass --resolution 32x32 --spp 1024 "${paths[@]}"
-verify_pass --resolution 16x16 --spp 1024 --scene "$scenes/check/furnace-rho09.json"
-verify_pass --resolution 128x128 --spp 64 "${paths[@]}"
+verify_pass --resolution 32x32 --spp 1024 "${boxes[@]}"
+verify_pass --resolution 128x128 --spp 64 "${boxes[@]}"
+verify_pass --spp 256 "${furnaces[@]}"
 verify_pass --scene "$scenes/caustic-point.json" --spp 4
 
 mkdir -p "$work/broken"

@@ -44,7 +44,7 @@ TEST(CommittedPins, EveryPinMatchesItsSceneAndItsExrHash) {
 // The pins the check suite and the default matrix are measured against, with the least
 // samples (path) or photons (sppm) each must hold (docs/references.md, "The shipped pins"):
 // 64 times the largest run measured against it, and for the matrix's 3-second cells twice
-// what this machine reaches (a faster machine): path 290 spp at 128x128, sppm 2.8 M photons
+// what this machine reaches (a faster machine): path 346 spp at 128x128, sppm 2.82 M photons
 // at 20,000 per pass; for the check suite 64 x its pooled 1,024 spp, and 64 x a 64-pass
 // sppm run at 20,000 photons per pass.
 TEST(CommittedPins, TheShippedPinsHoldWhatTheDocumentationPromises) {
@@ -58,10 +58,10 @@ TEST(CommittedPins, TheShippedPinsHoldWhatTheDocumentationPromises) {
       {"furnace-32x32", {"closed_form", 0}},
       {"furnace-rho09-16x16", {"closed_form", 0}},
       {"caustic-point-32x32", {"sppm", 64ull * 64 * 20000}},
-      {"cornell-box-128x128", {"path", 64 * 2 * 290}},
-      {"cornell-spheres-128x128", {"path", 64 * 2 * 290}},
+      {"cornell-box-128x128", {"path", 64 * 2 * 346}},
+      {"cornell-spheres-128x128", {"path", 64 * 2 * 346}},
       {"furnace-128x128", {"closed_form", 0}},
-      {"caustic-point-128x128", {"sppm", 64ull * 2 * 2800000}},
+      {"caustic-point-128x128", {"sppm", 64ull * 2 * 2820000}},
   };
   for (const auto& [name, expected] : shipped) {
     SCOPED_TRACE(name);
