@@ -31,9 +31,11 @@ add_library(gibench_harness STATIC
   check_baselines.cpp
   check_runner.cpp
   check_command.cpp
+  gate_aggregate.cpp
   gate_consistency.cpp
   gate_convergence.cpp
   gate_baseline_comparison.cpp
+  gate_sensitivity.cpp
   stress_command.cpp
   stress_geometry_cases.cpp
   stress_measure.cpp

@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "common/input_error.h"
 #include "harness/check_runner.h"
 #include "harness/check_suite.h"
 #include "harness/commands.h"
@@ -7,7 +8,15 @@
 namespace gibench {
 
 int check_command(const std::filesystem::path& suite_file, const CheckOptions& options) {
-  const CheckSuite suite = load_check_suite(suite_file);
+  CheckSuite suite = load_check_suite(suite_file);
+  if (!options.cases.empty()) {
+    // The baseline file holds every case: written from a subset it would lose the others.
+    if (options.update_baselines)
+      throw InputError("--case", "",
+                       "cannot be combined with --update-baselines (the baseline file holds "
+                       "every case of the suite)");
+    select_check_cases(suite, options.cases);
+  }
   const CheckReport report = run_check(suite, options);
   std::fputs(format_check_table(report).c_str(), stdout);
   for (const CaseReport& c : report.cases)

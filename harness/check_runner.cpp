@@ -14,9 +14,11 @@
 #include "common/metrics.h"
 #include "common/stopwatch.h"
 #include "harness/check_baselines.h"
+#include "harness/gate_aggregate.h"
 #include "harness/gate_baseline_comparison.h"
 #include "harness/gate_consistency.h"
 #include "harness/gate_convergence.h"
+#include "harness/gate_sensitivity.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 #include "harness/render_session.h"
@@ -185,7 +187,15 @@ class CaseRunner {
     const ConsistencyGateSpec consistency = c.consistency.value_or(ConsistencyGateSpec{});
     const ZTestOutcome z =
         pixel_z_test(pooled, reference.mean, reference.variance_of_mean, consistency);
-    if (c.consistency) report.gates.push_back(consistency_gate(z, consistency));
+    if (c.consistency) {
+      report.gates.push_back(consistency_gate(z, consistency));
+      report.gates.back().record["detectable_scale"] =
+          detectable_scale_json(consistency_detectable_scale(
+              pooled, reference.mean, reference.variance_of_mean, consistency));
+    }
+    for (GateResult& g : aggregate_gates(c, suite_.file.string(), images, reference.mean,
+                                         reference.variance_of_mean))
+      report.gates.push_back(std::move(g));
 
     json informational = json::object();
     if (c.convergence) {
@@ -233,6 +243,9 @@ class CaseRunner {
       const SeedStatistic* old = baseline && baseline->bias ? &*baseline->bias : nullptr;
       if (baseline && !old) why = "the baseline has no bias entry";
       report.gates.push_back(bias_gate(s, old, why, *c.bias));
+      if (old)
+        report.gates.back().record["detectable_scale"] =
+            detectable_scale_json(bias_detectable_scale(images, reference.mean, *old, *c.bias));
       now.bias = s;
       if (images.size() >= 2) {
         const SeedSpread spread = seed_spread(images, reference.mean);

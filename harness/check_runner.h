@@ -1,4 +1,4 @@
-// Runs a `gibench check` suite (issue 8): every case's seeds as progressive renders, every
+// Runs a `gibench check` suite (docs/check.md): every case's seeds as progressive renders, every
 // gate on them, failure artefacts, check.json, and (on request) new baselines.
 //
 // The algorithms come from a factory so that tests can run the suite against a deliberately
@@ -31,6 +31,8 @@ struct CheckOptions {
   int threads = 0;           // 0: every hardware thread
   AlgorithmFactory factory;  // empty: the registry
   bool progress = true;      // one line per case on stderr
+  // `--case`: run only these cases of the suite (empty: all); see select_check_cases.
+  std::vector<std::string> cases;
 };
 
 struct CaseReport {

@@ -1,10 +1,12 @@
 #include "harness/check_suite.h"
 
+#include <algorithm>
 #include <set>
 
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
+#include "common/nearest_name.h"
 #include "common/settings.h"
 #include "harness/reference_config.h"
 
@@ -59,12 +61,38 @@ ConvergenceGateSpec parse_convergence(JsonObject o, const CheckCase& c) {
         static_cast<uint64_t>(o.get_int_or("from_samples", 4, Range::closed(1, 1 << 20)));
     if (!is_power_of_two(spec.from_samples))
       o.required("from_samples").fail("must be a power of two (a checkpoint)");
-    // TESTING.md: a slope over at least four doublings.
+    // A slope over at least four doublings (docs/testing.md, "Convergence rates").
     if (c.samples < 16 * spec.from_samples)
       o.value().fail("a slope needs at least four doublings: the case's samples (" +
                      std::to_string(c.samples) + ") must be at least 16 × from_samples (" +
                      std::to_string(spec.from_samples) + ")");
   }
+  o.finish();
+  return spec;
+}
+
+// The significance level and tolerance shared by the two aggregate gates.
+void parse_aggregate_level(JsonObject& o, double& alpha, double& relative_tolerance) {
+  alpha = o.get_double_or("alpha", alpha, Range::open(0.0, 1.0));
+  relative_tolerance =
+      o.get_double_or("relative_tolerance", relative_tolerance, Range::closed(0.0, 1.0));
+}
+
+ImageMeanGateSpec parse_image_mean(JsonObject o) {
+  ImageMeanGateSpec spec;
+  parse_aggregate_level(o, spec.alpha, spec.relative_tolerance);
+  o.finish();
+  return spec;
+}
+
+BlockMeansGateSpec parse_block_means(JsonObject o) {
+  BlockMeansGateSpec spec;
+  if (auto blocks = o.optional("blocks")) {
+    const auto sides = blocks->as_array(2, 2);
+    spec.blocks_x = sides[0].as_int(Range::closed(1, 64));
+    spec.blocks_y = sides[1].as_int(Range::closed(1, 64));
+  }
+  parse_aggregate_level(o, spec.alpha, spec.relative_tolerance);
   o.finish();
   return spec;
 }
@@ -138,7 +166,9 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
     if (auto g = gates.optional("consistency")) c.consistency = parse_consistency(g->as_object());
     if (auto g = gates.optional("convergence"))
       c.convergence = parse_convergence(g->as_object(), c);
-    const bool needs_spread = gates.has("error_at_budget") || gates.has("bias");
+    // A standard deviation over seeds needs a few of them.
+    const bool needs_spread = gates.has("error_at_budget") || gates.has("bias") ||
+                              gates.has("image_mean") || gates.has("block_means");
     if (auto g = gates.optional("error_at_budget")) {
       JsonObject e = g->as_object();
       ErrorAtBudgetGateSpec spec;
@@ -161,10 +191,13 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
       b.finish();
       c.bias = spec;
     }
+    if (auto g = gates.optional("image_mean")) c.image_mean = parse_image_mean(g->as_object());
+    if (auto g = gates.optional("block_means")) c.block_means = parse_block_means(g->as_object());
     gates.finish();
-    // A standard deviation over seeds needs a few of them.
     if (needs_spread && c.seeds.size() < 3)
-      seeds.fail("error_at_budget and bias need at least 3 seeds (a spread over seeds)");
+      seeds.fail(
+          "error_at_budget, bias, image_mean and block_means need at least 3 seeds (a spread "
+          "over seeds)");
     o.finish();
     suite.cases.push_back(std::move(c));
   }
@@ -175,6 +208,18 @@ CheckSuite parse_check_suite(const json& root, const std::string& file,
 
 CheckSuite load_check_suite(const fs::path& file) {
   return parse_check_suite(load_json_file(file), file.string(), file.parent_path());
+}
+
+void select_check_cases(CheckSuite& suite, const std::vector<std::string>& names) {
+  std::vector<std::string> known;
+  for (const CheckCase& c : suite.cases) known.push_back(c.name);
+  const std::set<std::string> wanted(names.begin(), names.end());
+  for (const std::string& name : wanted)
+    if (std::find(known.begin(), known.end(), name) == known.end())
+      throw InputError(
+          suite.file.string(), "cases",
+          "--case '" + name + "': the suite has no such case" + did_you_mean(name, known));
+  std::erase_if(suite.cases, [&](const CheckCase& c) { return !wanted.contains(c.name); });
 }
 
 }  // namespace gibench

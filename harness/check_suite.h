@@ -1,5 +1,5 @@
 // The `gibench check` suite: small scenes × algorithms, each case with the statistical gates
-// it must pass (issue 8; docs/check.md documents the format, the gates and their bands).
+// it must pass (docs/check.md documents the format, the gates and their bands).
 //
 // Every case renders `seeds.size()` independent progressive runs of `samples` passes each,
 // with checkpoints after 1, 2, 4, … passes; every gate of the case reads those same runs, so
@@ -15,7 +15,8 @@
 
 namespace gibench {
 
-// Gate 1: per-pixel Z-test of the seeds' pooled film against the reference (TESTING.md).
+// Gate 1: per-pixel Z-test of the seeds' pooled film against the reference (docs/testing.md,
+// "Per-pixel Z-test").
 struct ConsistencyGateSpec {
   double alpha = 0.01;            // family-wise, Šidák-corrected over pixel × channel tests
   double pass_fraction = 0.9975;  // of the tests that must have p > α'
@@ -47,6 +48,21 @@ struct BiasGateSpec {
   double min_half_width = 1e-3;
 };
 
+// Gates 6 and 7, aggregate bias (harness/gate_aggregate.h): a Student t-test of a region's
+// mean over the case's seeds against the reference's mean of the same region, passing when
+// |mean − reference| − relative_tolerance · |reference| is not significant at `alpha`
+// (Šidák-corrected over the blocks × channels of gate 7). The tolerance is for consistent
+// algorithms whose finite-pass bias was measured (docs/check.md); 0 for unbiased ones.
+struct ImageMeanGateSpec {
+  double alpha = 1e-3;
+  double relative_tolerance = 0.0;
+};
+struct BlockMeansGateSpec {
+  int blocks_x = 4, blocks_y = 4;
+  double alpha = 1e-3;  // family-wise over blocks_x · blocks_y · 3 tests
+  double relative_tolerance = 0.0;
+};
+
 struct CheckCase {
   std::string name;       // unique; letters, digits, '-', '_', '.'
   std::string json_path;  // where it is in the suite ("cases[2]"), for messages
@@ -60,6 +76,8 @@ struct CheckCase {
   std::optional<ConvergenceGateSpec> convergence;
   std::optional<ErrorAtBudgetGateSpec> error_at_budget;
   std::optional<BiasGateSpec> bias;
+  std::optional<ImageMeanGateSpec> image_mean;
+  std::optional<BlockMeansGateSpec> block_means;
   // Gate 5 (no NaN/Inf sample in any run of the case) always applies.
 };
 
@@ -82,5 +100,9 @@ struct CheckSuite {
 CheckSuite parse_check_suite(const nlohmann::json& json, const std::string& file,
                              const std::filesystem::path& base_folder);
 CheckSuite load_check_suite(const std::filesystem::path& file);
+
+// Keeps only the named cases, in the suite's order (`gibench check --case`). InputError
+// naming the suite file for a name the suite does not have, with the nearest name.
+void select_check_cases(CheckSuite& suite, const std::vector<std::string>& names);
 
 }  // namespace gibench

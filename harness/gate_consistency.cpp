@@ -59,7 +59,7 @@ ZTestOutcome pixel_z_test(const Film& test, const RgbImage& reference_mean,
       const dvec3 sample_variance = test.sample_variance(x, y);
       const double n = static_cast<double>(std::max<uint64_t>(test.pixel(x, y).samples, 1));
       for (int c = 0; c < 3; ++c) {
-        // TESTING.md: var_test/n + var_ref/n_ref; the reference stores the latter directly.
+        // var_test/n + var_ref/n_ref (docs/testing.md); the reference stores the latter.
         const double variance = std::max(sample_variance[c], spec.variance_floor) / n +
                                 std::max(reference_variance_of_mean.at(x, y)[c], 0.0);
         const double error = mean[c] - reference_mean.at(x, y)[c];

@@ -1,5 +1,5 @@
-// Gate 1, consistency: the per-pixel Z-test of TESTING.md ("Statistical comparison against a
-// reference", after Mitsuba 3's render tests), with the reference's own variance included.
+// Gate 1, consistency: the per-pixel Z-test of docs/testing.md ("Per-pixel Z-test", after
+// Mitsuba 3's render tests), with the reference's own variance included.
 //
 // For every pixel and channel, with the test image's mean m over n samples and per-sample
 // variance s² (floored at `variance_floor`, so flat black regions do not divide by zero),

@@ -1,4 +1,4 @@
-// Gate 2, convergence rate (TESTING.md, "Convergence").
+// Gate 2, convergence rate (docs/testing.md, "Convergence rates").
 //
 // Monte Carlo: E[(m − r)²] = Var[m] + Var[r] + bias², and only Var[m] (∝ 1/n for an unbiased
 // estimator) should set the slope, so the reference's own variance is taken out per pixel

@@ -206,6 +206,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   check->add_option("--seed-offset", check_options.seed_offset,
                     "Add this to every case seed (false-alarm measurements)");
+  check->add_option("--case", check_options.cases, "Run only this case of the suite (repeatable)");
   StressOptions stress_options;
   std::string stress_algorithm;
   std::string stress_out = "out/stress";

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Measures the false-alarm rate of `gibench check` (issue 8; docs/check.md records the
+# Measures the false-alarm rate of `gibench check` (docs/check.md records the
 # result): the default suite with unmodified code, run with RUNS different seed offsets
 # (1000, 2000, ...), none of them the baselines' own seeds. Prints each run's failing gates,
 # then how many runs and how many gate evaluations failed. Too slow for CI (about RUNS
@@ -48,5 +48,33 @@ print(f"gate evaluations: {gates}, failed: {failed} ({100.0 * failed / max(gates
 for key, n in sorted(per_gate.items()):
     if n:
         print(f"  {key}: {n} of {runs}")
+
+# The smallest bias each gate detects (docs/check.md): per run, the smallest scale of the test
+# images 1 + delta at which the gate fails; the largest over the runs is the bias that fails
+# in every run. Also the smallest p-value of each aggregate gate over the runs.
+scales, smallest_p = {}, {}
+for k in range(1, runs + 1):
+    report = json.load(open(f"{out}/run{k}/check.json"))
+    for case in report["cases"]:
+        for gate in case["gates"]:
+            key = f'{case["name"]}/{gate["gate"]}'
+            record = gate["record"]
+            if "detectable_scale" in record:
+                d = record["detectable_scale"]
+                below, above = scales.setdefault(key, [0.0, 0.0])
+                scales[key] = [None if below is None or d["below"] is None else min(below, d["below"]),
+                               None if above is None or d["above"] is None else max(above, d["above"])]
+            p = record.get("p_value")
+            if p is None and record.get("smallest_p_values") and "region" in record["smallest_p_values"][0]:
+                p = record["smallest_p_values"][0]["p_value"]
+            if p is not None:
+                smallest_p[key] = min(smallest_p.get(key, 1.0), p)
+print("smallest bias that fails in every run (scale of the test images - 1):")
+for key, (below, above) in sorted(scales.items()):
+    show = lambda v: "never" if v is None else f"{100.0 * v:+.2f}%"
+    print(f"  {key}: below {show(below)}, above {show(above)}")
+print("smallest p-value of the aggregate gates over the runs:")
+for key, p in sorted(smallest_p.items()):
+    print(f"  {key}: {p:.2g}")
 PY
 echo "false alarms: $failed_runs of $runs runs failed"

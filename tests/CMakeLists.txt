@@ -67,6 +67,8 @@ gibench_add_test(test_check test_check.cpp)
 target_link_libraries(test_check PRIVATE gibench_faults gibench_harness)
 target_compile_definitions(test_check PRIVATE
   GIBENCH_TEST_STORE="${PROJECT_BINARY_DIR}/test-reference-store")
+gibench_add_test(test_check_aggregate test_check_aggregate.cpp)
+target_link_libraries(test_check_aggregate PRIVATE gibench_harness)
 add_test(NAME check_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(check_cli PROPERTIES TIMEOUT 300)

@@ -20,6 +20,9 @@ cat >"$suite" <<JSON
   "cases": [
     {"name": "whitted-box", "scene": "$source_dir/scenes/cornell-box.json",
      "resolution": [16, 16], "algorithm": "whitted", "seeds": [1, 2, 3], "samples": 4,
+     "gates": {"bias": {}}},
+    {"name": "whitted-tiny", "scene": "$source_dir/scenes/cornell-box.json",
+     "resolution": [8, 8], "algorithm": "whitted", "seeds": [1, 2, 3], "samples": 2,
      "gates": {"bias": {}}}
   ]
 }
@@ -43,7 +46,7 @@ check "unfit algorithm names the features" stderr_has "mirror_material"
 # No baseline yet: the bias gate fails (exit 1), the table says why, the maps are written.
 run check --suite "$suite" --out "$work/o1" "${store[@]}"
 check "no baseline exits 1" [ "$status" -eq 1 ]
-check "table has the gate" stdout_has "whitted-box  bias"
+check "table has the gate" stdout_has "whitted-box   bias"
 check "table asks for baselines" stdout_has "--update-baselines"
 for map in image reference variance error p_value; do
   check "failure writes $map.exr" [ -s "$work/o1/whitted-box/$map.exr" ]
@@ -62,6 +65,20 @@ check "table shows pass" stdout_has "check passed"
 check "no maps when passing" [ ! -e "$work/o3/whitted-box" ]
 run check --suite "$suite" --out "$work/o1" "${store[@]}"
 check "passing run removes earlier maps" [ ! -e "$work/o1/whitted-box" ]
+
+# --case runs only the named cases; an unknown name is bad input (exit 2) with a suggestion,
+# and so is --case with --update-baselines (the baseline file holds every case).
+run check --suite "$suite" --out "$work/o5" --case whitted-box "${store[@]}"
+check "--case runs the case" [ "$status" -eq 0 ]
+check "--case table has the case" stdout_has "whitted-box  bias"
+check "--case leaves out the others" bash -c "! grep -q whitted-tiny '$work/stdout'"
+run check --suite "$suite" --out "$work/o5" --case whitted-bx "${store[@]}"
+check "--case unknown exits 2" [ "$status" -eq 2 ]
+check "--case unknown names the suite" stderr_has "suite.json: cases: --case 'whitted-bx'"
+check "--case unknown suggests" stderr_has "did you mean 'whitted-box'"
+run check --suite "$suite" --out "$work/o5" --case whitted-box --update-baselines "${store[@]}"
+check "--case with --update-baselines exits 2" [ "$status" -eq 2 ]
+check "--case with --update-baselines says why" stderr_has "cannot be combined with --update-baselines"
 
 # A moved baseline (another configuration) is stale: the gate fails until updated.
 sed 's/"samples": 4,/"samples": 8,/' "$suite" >"$work/suite8.json"

@@ -1,4 +1,4 @@
-// `gibench check` (issue 8): each gate against hand-computed cases, the suite parser's
+// `gibench check` (docs/check.md): each gate against hand-computed cases, the suite parser's
 // messages, and the proof that the gates work — a reduced suite run against deliberately
 // broken copies of the algorithms (tests/faults/) must fail on the gate each fault should
 // trip, while the unmodified algorithms pass with seeds other than the baseline's.
@@ -264,7 +264,8 @@ TEST(CheckSuite, ErrorsNameTheJsonPath) {
 
   j = minimal_suite();
   j["cases"][0]["seeds"] = {1, 2};
-  EXPECT_NE(parse_error(j).find("cases[0].seeds: error_at_budget and bias need at least 3"),
+  EXPECT_NE(parse_error(j).find("cases[0].seeds: error_at_budget, bias, image_mean and "
+                                "block_means need at least 3"),
             std::string::npos)
       << parse_error(j);
 
@@ -365,9 +366,11 @@ TEST_F(CheckFaults, AlbedoScaledFailsConsistencyAndBias) {
   EXPECT_FALSE(gate_passed(report, "path-furnace", "consistency"));
   EXPECT_FALSE(gate_passed(report, "whitted-cornell-box", "bias"));
   EXPECT_TRUE(gate_passed(report, "path-furnace", "finite"));
-  // sppm carries the fault too but is not asserted: at this budget its per-pixel noise hides
-  // a 3% albedo error (measured: consistency 99.87%, error at budget +1.0 SE; docs/check.md
-  // lists this blind spot). The path tracer's furnace catches it.
+  // The aggregate gates: the furnace's image mean is 2.9% low, far outside its 0.05% noise;
+  // sppm's per-pixel noise hides the fault from its consistency gate (99.87%), but its block
+  // means (4×4 blocks × 3 channels over the seeds) do not.
+  EXPECT_FALSE(gate_passed(report, "path-furnace", "image_mean"));
+  EXPECT_FALSE(gate_passed(report, "sppm-cornell-box", "block_means"));
   // The failing case's maps are written as EXR.
   for (const char* map : {"image", "reference", "variance", "error", "p_value"})
     EXPECT_TRUE(fs::exists(*root_ / faults::fault_name(faults::Fault::AlbedoScaled) /
@@ -380,6 +383,7 @@ TEST_F(CheckFaults, RouletteWeightFailsConsistency) {
   EXPECT_FALSE(report.passed());
   // At albedo 0.9 most of the light comes after the third bounce, where roulette decides.
   EXPECT_FALSE(gate_passed(report, "path-furnace-rho09", "consistency"));
+  EXPECT_FALSE(gate_passed(report, "path-furnace", "image_mean"));
   EXPECT_TRUE(gate_passed(report, "whitted-cornell-box", "bias"));  // untouched
 }
 
@@ -389,6 +393,8 @@ TEST_F(CheckFaults, SamplesCountedTwiceFailsErrorAtBudget) {
   // Unbiased, so consistency can still pass: the error for the sample count is what doubles.
   EXPECT_FALSE(gate_passed(report, "path-cornell-box", "error_at_budget"));
   EXPECT_FALSE(gate_passed(report, "path-furnace", "error_at_budget"));
+  // Nor does the image mean move: the aggregate gates test bias, not efficiency.
+  EXPECT_TRUE(gate_passed(report, "path-furnace", "image_mean"));
 }
 
 TEST_F(CheckFaults, LightPowerHalvedFailsConsistencyAndBias) {
@@ -398,6 +404,9 @@ TEST_F(CheckFaults, LightPowerHalvedFailsConsistencyAndBias) {
   EXPECT_FALSE(gate_passed(report, "path-cornell-box", "consistency"));
   EXPECT_FALSE(gate_passed(report, "sppm-cornell-box", "consistency"));
   EXPECT_FALSE(gate_passed(report, "whitted-cornell-box", "bias"));
+  EXPECT_FALSE(gate_passed(report, "path-furnace", "image_mean"));
+  EXPECT_FALSE(gate_passed(report, "sppm-cornell-box", "image_mean"));
+  EXPECT_FALSE(gate_passed(report, "sppm-cornell-box", "block_means"));
 }
 
 }  // namespace

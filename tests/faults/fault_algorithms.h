@@ -1,4 +1,4 @@
-// Deliberately broken algorithms for the tests of `gibench check` (issue 8): each fault is a
+// Deliberately broken algorithms for the tests of `gibench check` (docs/check.md): each fault is a
 // copy or a wrapper of a registered algorithm, built only into the tests, so no fault can
 // reach a real run. The check runner takes them through its AlgorithmFactory.
 //
