@@ -172,6 +172,39 @@ class CaseRunner {
     return &it->second;
   }
 
+  // Samples per pixel of the reference when it was rendered by the case's own estimator, whose
+  // pass is one independent sample per pixel; else 0. Its per-sample variance is then the best
+  // estimate of the case's spread (gate_consistency.h, gate_aggregate.h: heavy tails).
+  static uint64_t same_estimator_reference_samples(const AlgorithmInfo& info,
+                                                   const Reference& reference) {
+    if (!info.pass_is_sample_per_pixel) return 0;
+    const json algorithm = reference.provenance.value("algorithm", json::object());
+    if (!algorithm.is_object() || algorithm.value("name", std::string()) != info.name) return 0;
+    const json passes = reference.provenance.value("passes", json());
+    return passes.is_number_unsigned() ? passes.get<uint64_t>() : 0;
+  }
+
+  struct ConsistencyInput {
+    Film film;
+    ZTestVariance source = ZTestVariance::FilmSamples;
+  };
+
+  // The film the Z-test reads (gate_consistency.h). Passes that are one independent sample
+  // per pixel: the seeds' pooled film, its per-sample variance raised to the reference's where
+  // the reference came from the same estimator. Any other pass: the seeds' means, since one
+  // run's passes share a photon map or a radiosity solution and its film variance is not a
+  // variance of the mean.
+  static ConsistencyInput consistency_input(const AlgorithmInfo& info,
+                                            const std::vector<Film>& films, const Film& pooled,
+                                            const Reference& reference) {
+    if (!info.pass_is_sample_per_pixel) return {seed_mean_film(films), ZTestVariance::SeedMeans};
+    const uint64_t reference_samples = same_estimator_reference_samples(info, reference);
+    if (reference_samples > 1)
+      return {with_reference_sample_variance(pooled, reference.variance_of_mean, reference_samples),
+              ZTestVariance::FilmSamples};
+    return {pooled, ZTestVariance::FilmSamples};
+  }
+
   void evaluate(const CheckCase& c, const Scene& scene, const Settings& settings,
                 const Reference& reference, const std::vector<SeedRun>& runs, CaseReport& report,
                 std::optional<CaseBaseline>& fresh) {
@@ -185,16 +218,21 @@ class CaseRunner {
     }
     const Film pooled = pool_films(films);
     const ConsistencyGateSpec consistency = c.consistency.value_or(ConsistencyGateSpec{});
-    const ZTestOutcome z =
-        pixel_z_test(pooled, reference.mean, reference.variance_of_mean, consistency);
+    const AlgorithmInfo info = find_algorithm(c.algorithm).info();
+    const ConsistencyInput input = consistency_input(info, films, pooled, reference);
+    const ZTestOutcome z = pixel_z_test(input.film, reference.mean, reference.variance_of_mean,
+                                        consistency, input.source);
     if (c.consistency) {
       report.gates.push_back(consistency_gate(z, consistency));
       report.gates.back().record["detectable_scale"] =
           detectable_scale_json(consistency_detectable_scale(
-              pooled, reference.mean, reference.variance_of_mean, consistency));
+              input.film, reference.mean, reference.variance_of_mean, consistency, input.source));
     }
+    const double reference_seed_variance_ratio =
+        static_cast<double>(same_estimator_reference_samples(info, reference)) /
+        static_cast<double>(c.samples);
     for (GateResult& g : aggregate_gates(c, suite_.file.string(), images, reference.mean,
-                                         reference.variance_of_mean))
+                                         reference.variance_of_mean, reference_seed_variance_ratio))
       report.gates.push_back(std::move(g));
 
     json informational = json::object();

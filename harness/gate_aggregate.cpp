@@ -44,6 +44,7 @@ nlohmann::json test_json(const RegionMeanTest& t) {
           {"seed_means", t.seed_means},
           {"mean", t.mean},
           {"seed_standard_error", t.seed_standard_error},
+          {"seed_variance_from_reference", t.seed_variance_from_reference},
           {"reference", t.reference},
           {"reference_standard_error", t.reference_standard_error},
           {"standard_error", t.standard_error},
@@ -65,7 +66,8 @@ std::string describe_tolerance(double relative_tolerance) {
 
 RegionMeanTest region_mean_test(const std::vector<RgbImage>& images, const RgbImage& reference,
                                 const RgbImage& reference_variance, const ImageRegion& region,
-                                double relative_tolerance, double alpha_per_test, double scale) {
+                                double relative_tolerance, double alpha_per_test, double scale,
+                                double reference_seed_variance_ratio) {
   if (images.empty()) throw std::invalid_argument("region mean test: no seeds");
   for (const RgbImage& image : images)
     if (image.width != reference.width || image.height != reference.height ||
@@ -83,8 +85,6 @@ RegionMeanTest region_mean_test(const std::vector<RgbImage>& images, const RgbIm
   for (double y : out.seed_means) out.mean += y / k;
   double squares = 0.0;
   for (double y : out.seed_means) squares += (y - out.mean) * (y - out.mean);
-  const double seed_variance_of_mean = images.size() > 1 ? squares / (k - 1.0) / k : 0.0;
-  out.seed_standard_error = std::sqrt(seed_variance_of_mean);
   out.reference = region_sum(reference, region) / n;
   double reference_variance_sum = 0.0;
   for (int y = region.y0; y < region.y1; ++y)
@@ -93,6 +93,15 @@ RegionMeanTest region_mean_test(const std::vector<RgbImage>& images, const RgbIm
         reference_variance_sum += std::max(reference_variance.at(x, y)[c], 0.0);
   const double reference_variance_of_mean = reference_variance_sum / (n * n);
   out.reference_standard_error = std::sqrt(reference_variance_of_mean);
+  double seed_variance = images.size() > 1 ? squares / (k - 1.0) : 0.0;
+  const double predicted =
+      reference_seed_variance_ratio * scale * scale * reference_variance_of_mean;
+  if (predicted > seed_variance) {
+    seed_variance = predicted;
+    out.seed_variance_from_reference = true;
+  }
+  const double seed_variance_of_mean = images.size() > 1 ? seed_variance / k : 0.0;
+  out.seed_standard_error = std::sqrt(seed_variance_of_mean);
   const double variance = seed_variance_of_mean + reference_variance_of_mean;
   out.standard_error = std::sqrt(variance);
   // Welch–Satterthwaite with the reference's degrees of freedom infinite.
@@ -139,7 +148,8 @@ std::vector<ImageRegion> block_regions(int width, int height, int blocks_x, int 
 
 AggregateOutcome image_mean_outcome(const std::vector<RgbImage>& images, const RgbImage& reference,
                                     const RgbImage& reference_variance,
-                                    const ImageMeanGateSpec& spec, double scale) {
+                                    const ImageMeanGateSpec& spec, double scale,
+                                    double reference_seed_variance_ratio) {
   AggregateOutcome out;
   out.alpha_per_test = spec.alpha;
   ImageRegion whole;
@@ -147,21 +157,24 @@ AggregateOutcome image_mean_outcome(const std::vector<RgbImage>& images, const R
   whole.y1 = reference.height;
   whole.name = "image";
   out.tests.push_back(region_mean_test(images, reference, reference_variance, whole,
-                                       spec.relative_tolerance, out.alpha_per_test, scale));
+                                       spec.relative_tolerance, out.alpha_per_test, scale,
+                                       reference_seed_variance_ratio));
   out.failed = out.tests.back().passed ? 0 : 1;
   return out;
 }
 
 AggregateOutcome block_means_outcome(const std::vector<RgbImage>& images, const RgbImage& reference,
                                      const RgbImage& reference_variance,
-                                     const BlockMeansGateSpec& spec, double scale) {
+                                     const BlockMeansGateSpec& spec, double scale,
+                                     double reference_seed_variance_ratio) {
   AggregateOutcome out;
   const std::vector<ImageRegion> regions =
       block_regions(reference.width, reference.height, spec.blocks_x, spec.blocks_y);
   out.alpha_per_test = stats::sidak_alpha(spec.alpha, regions.size());
   for (const ImageRegion& region : regions) {
     out.tests.push_back(region_mean_test(images, reference, reference_variance, region,
-                                         spec.relative_tolerance, out.alpha_per_test, scale));
+                                         spec.relative_tolerance, out.alpha_per_test, scale,
+                                         reference_seed_variance_ratio));
     if (!out.tests.back().passed) ++out.failed;
   }
   return out;
@@ -214,15 +227,18 @@ GateResult block_means_gate(const AggregateOutcome& outcome, const BlockMeansGat
 std::vector<GateResult> aggregate_gates(const CheckCase& c, const std::string& suite_file,
                                         const std::vector<RgbImage>& images,
                                         const RgbImage& reference,
-                                        const RgbImage& reference_variance) {
+                                        const RgbImage& reference_variance,
+                                        double reference_seed_variance_ratio) {
+  const double ratio = reference_seed_variance_ratio;
   std::vector<GateResult> out;
   if (c.image_mean) {
     const ImageMeanGateSpec& spec = *c.image_mean;
-    out.push_back(
-        image_mean_gate(image_mean_outcome(images, reference, reference_variance, spec), spec));
+    out.push_back(image_mean_gate(
+        image_mean_outcome(images, reference, reference_variance, spec, 1.0, ratio), spec));
     out.back().record["detectable_scale"] =
         detectable_scale_json(smallest_failing_scale([&](double scale) {
-          return !image_mean_outcome(images, reference, reference_variance, spec, scale).passed();
+          return !image_mean_outcome(images, reference, reference_variance, spec, scale, ratio)
+                      .passed();
         }));
   }
   if (c.block_means) {
@@ -231,11 +247,12 @@ std::vector<GateResult> aggregate_gates(const CheckCase& c, const std::string& s
       throw InputError(suite_file, c.json_path + ".gates.block_means.blocks",
                        fmt::format("{}x{} blocks do not fit the case's {}x{} image", spec.blocks_x,
                                    spec.blocks_y, reference.width, reference.height));
-    out.push_back(
-        block_means_gate(block_means_outcome(images, reference, reference_variance, spec), spec));
+    out.push_back(block_means_gate(
+        block_means_outcome(images, reference, reference_variance, spec, 1.0, ratio), spec));
     out.back().record["detectable_scale"] =
         detectable_scale_json(smallest_failing_scale([&](double scale) {
-          return !block_means_outcome(images, reference, reference_variance, spec, scale).passed();
+          return !block_means_outcome(images, reference, reference_variance, spec, scale, ratio)
+                      .passed();
         }));
   }
   return out;

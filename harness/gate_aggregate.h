@@ -16,6 +16,13 @@
 // those whose film variance is not one (sppm's correlated passes, radiosity's camera jitter).
 // τ, the relative tolerance, is 0 for unbiased algorithms and the measured finite-pass bias
 // of consistent ones (docs/check.md).
+//
+// Heavy tails: a rare bright path (a caustic that path tracing finds once in thousands of
+// samples) that no seed happened to find leaves every seed's region mean low together, and
+// their scatter small. Where the reference was rendered by the same estimator with N_ref
+// samples per pixel against the seeds' N each, its variance predicts one seed's variance of the
+// region mean as (N_ref / N) v_r (pixels independent), and s² is raised to that where it is
+// larger (`reference_seed_variance_ratio` = N_ref / N; 0 leaves s² as measured).
 #pragma once
 
 #include <string>
@@ -39,6 +46,7 @@ struct RegionMeanTest {
   std::vector<double> seed_means;                          // y_k
   double mean = 0.0;                                       // ȳ
   double seed_standard_error = 0.0;                        // s / √K
+  bool seed_variance_from_reference = false;               // s² raised to (N_ref / N) v_r
   double reference = 0.0, reference_standard_error = 0.0;  // r, √v_r
   double standard_error = 0.0;                             // SE
   double degrees_of_freedom = 0.0;                         // ν (infinite when s = 0)
@@ -53,7 +61,7 @@ struct RegionMeanTest {
 RegionMeanTest region_mean_test(const std::vector<RgbImage>& images, const RgbImage& reference,
                                 const RgbImage& reference_variance, const ImageRegion& region,
                                 double relative_tolerance, double alpha_per_test,
-                                double scale = 1.0);
+                                double scale = 1.0, double reference_seed_variance_ratio = 0.0);
 
 // The blocks × channels of gate 7: block (i, j) spans pixels [i·W/bx, (i+1)·W/bx) ×
 // [j·H/by, (j+1)·H/by). std::invalid_argument when the image has fewer pixels than blocks.
@@ -68,10 +76,12 @@ struct AggregateOutcome {
 
 AggregateOutcome image_mean_outcome(const std::vector<RgbImage>& images, const RgbImage& reference,
                                     const RgbImage& reference_variance,
-                                    const ImageMeanGateSpec& spec, double scale = 1.0);
+                                    const ImageMeanGateSpec& spec, double scale = 1.0,
+                                    double reference_seed_variance_ratio = 0.0);
 AggregateOutcome block_means_outcome(const std::vector<RgbImage>& images, const RgbImage& reference,
                                      const RgbImage& reference_variance,
-                                     const BlockMeansGateSpec& spec, double scale = 1.0);
+                                     const BlockMeansGateSpec& spec, double scale = 1.0,
+                                     double reference_seed_variance_ratio = 0.0);
 
 GateResult image_mean_gate(const AggregateOutcome& outcome, const ImageMeanGateSpec& spec);
 GateResult block_means_gate(const AggregateOutcome& outcome, const BlockMeansGateSpec& spec);
@@ -82,6 +92,7 @@ GateResult block_means_gate(const AggregateOutcome& outcome, const BlockMeansGat
 std::vector<GateResult> aggregate_gates(const CheckCase& c, const std::string& suite_file,
                                         const std::vector<RgbImage>& images,
                                         const RgbImage& reference,
-                                        const RgbImage& reference_variance);
+                                        const RgbImage& reference_variance,
+                                        double reference_seed_variance_ratio = 0.0);
 
 }  // namespace gibench

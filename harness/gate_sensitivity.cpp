@@ -52,10 +52,12 @@ nlohmann::json detectable_scale_json(const DetectableScale& scale) {
 
 DetectableScale consistency_detectable_scale(const Film& pooled, const RgbImage& reference,
                                              const RgbImage& reference_variance,
-                                             const ConsistencyGateSpec& spec) {
+                                             const ConsistencyGateSpec& spec,
+                                             ZTestVariance source) {
   return smallest_failing_scale([&](double scale) {
     const Film scaled = scaled_film(pooled, scale);
-    return !consistency_gate(pixel_z_test(scaled, reference, reference_variance, spec), spec)
+    return !consistency_gate(pixel_z_test(scaled, reference, reference_variance, spec, source),
+                             spec)
                 .passed;
   });
 }

@@ -18,6 +18,7 @@
 #include "common/metrics.h"
 #include "harness/check_baselines.h"
 #include "harness/check_suite.h"
+#include "harness/gate_consistency.h"
 
 namespace gibench {
 
@@ -40,7 +41,8 @@ nlohmann::json detectable_scale_json(const DetectableScale& scale);
 // (gates 6 and 7: harness/gate_aggregate.h).
 DetectableScale consistency_detectable_scale(const Film& pooled, const RgbImage& reference,
                                              const RgbImage& reference_variance,
-                                             const ConsistencyGateSpec& spec);
+                                             const ConsistencyGateSpec& spec,
+                                             ZTestVariance source = ZTestVariance::FilmSamples);
 DetectableScale bias_detectable_scale(const std::vector<RgbImage>& images,
                                       const RgbImage& reference, const SeedStatistic& baseline,
                                       const BiasGateSpec& spec);

@@ -171,7 +171,7 @@ MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
          {"settings", {{"solver", "hierarchical"}}}}}},
       {"budgets", {{{"samples", 4}}, {{"samples", 16}}, {{"seconds", 1.0}}, {{"seconds", 3.0}}}},
       {"seeds", {1, 2}},
-      {"reference", {{"samples", 512}, {"seed", 0}}},
+      {"reference", {{"pinned", "references"}}},
       {"target_rel_mse", 1e-2}};
   return parse_matrix_config(config, "(embedded default matrix)", scenes_folder);
 }

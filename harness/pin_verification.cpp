@@ -60,30 +60,6 @@ double student_t_limit(double degrees_of_freedom) {
   return high;
 }
 
-// The pooled fresh film with each pixel's per-sample variance raised to the pin's where the
-// pin's is larger. The pin saw hundreds of times more samples, so its s² = n_pin · v_pin is the
-// better estimate of the same estimator's spread; a rare, bright path (a caustic that path
-// tracing finds once in thousands of samples) missed by a short fresh run leaves that run's
-// own s² far too small, and the Z-test then fails pixels that agree (docs/references.md,
-// "Heavy tails", measured on cornell-spheres).
-Film with_pinned_sample_variance(const Film& pooled, const Reference& pin, uint64_t pin_samples) {
-  Film out = pooled;
-  const double n_pin = static_cast<double>(pin_samples);
-  for (int y = 0; y < out.height(); ++y) {
-    for (int x = 0; x < out.width(); ++x) {
-      PixelAccumulator& p = out.pixel(x, y);
-      if (p.samples < 2) continue;
-      const double n = static_cast<double>(p.samples);
-      const dvec3 fresh = pooled.sample_variance(x, y);
-      for (int c = 0; c < 3; ++c) {
-        const double pinned = n_pin * pin.variance_of_mean.at(x, y)[c];
-        if (pinned > fresh[c]) p.sum_of_squares[c] = pinned * (n - 1.0) + p.sum[c] * p.sum[c] / n;
-      }
-    }
-  }
-  return out;
-}
-
 std::string setting_text(const json& value) {
   return value.is_string() ? value.get<std::string>() : value.dump();
 }
@@ -261,9 +237,10 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
     films.push_back(std::move(*outcome.film));
   }
   verdict.seconds = stopwatch.seconds();
-  const Film pooled = film_variance_is_sound && pinned_samples > 1
-                          ? with_pinned_sample_variance(pool_films(films), pin, pinned_samples)
-                          : pool_films(films);
+  const Film pooled =
+      film_variance_is_sound && pinned_samples > 1
+          ? with_reference_sample_variance(pool_films(films), pin.variance_of_mean, pinned_samples)
+          : pool_films(films);
 
   // Computed for every pin; it decides only where the film variance is a variance of the mean.
   const ConsistencyGateSpec spec;

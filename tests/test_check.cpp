@@ -122,6 +122,76 @@ TEST(CheckConsistency, VarianceFloorKeepsBlackPixelsFromDividingByZero) {
       pixel_z_test(film_with(2, 2, 0.02, 0.0, 16), reference, reference_variance, spec).passed, 0u);
 }
 
+// Correlated passes (one photon map or radiosity solution per run): each run's film has a tiny
+// within-run spread, but the runs disagree with each other by much more. The film variance
+// then fails agreeing pixels; the seeds' means with Student's t do not, and a real bias
+// still fails them.
+TEST(CheckConsistency, SeedMeansJudgeCorrelatedPassesByTheirSpread) {
+  const int w = 4, h = 4;
+  RgbImage reference(w, h), no_variance(w, h);
+  for (auto& p : reference.pixels) p = dvec3(0.98);
+  const std::vector<double> run_means = {0.96, 1.03, 0.99, 1.05, 0.98, 1.01};
+  std::vector<Film> runs;
+  for (double m : run_means) runs.push_back(film_with(w, h, m, 0.001, 64));
+  const ConsistencyGateSpec spec;
+  const ZTestOutcome film =
+      pixel_z_test(pool_films(runs), reference, no_variance, spec, ZTestVariance::FilmSamples);
+  EXPECT_FALSE(consistency_gate(film, spec).passed);
+
+  const Film means = seed_mean_film(runs);
+  EXPECT_EQ(means.pixel(1, 2).samples, run_means.size());
+  EXPECT_NEAR(means.mean(1, 2).x, 6.02 / 6.0, 1e-6);
+  const ZTestOutcome seeds =
+      pixel_z_test(means, reference, no_variance, spec, ZTestVariance::SeedMeans);
+  EXPECT_EQ(seeds.passed, seeds.tests);
+  EXPECT_TRUE(consistency_gate(seeds, spec).passed);
+  EXPECT_EQ(consistency_gate(seeds, spec).record["variance_source"], "seed means");
+  EXPECT_NEAR(seeds.maps.p_value.at(0, 0).x,
+              stats::student_t_two_sided_p((6.02 / 6.0 - 0.98) / std::sqrt(0.0055333 / 5.0 / 6.0),
+                                           5.0),
+              1e-4);
+
+  // The same runs 30 % too bright: ȳ ≈ 1.3, s ≈ 0.045, t ≈ 17 with 5 degrees of freedom.
+  std::vector<Film> biased;
+  for (double m : run_means) biased.push_back(film_with(w, h, 1.3 * m, 0.001, 64));
+  const ZTestOutcome wrong =
+      pixel_z_test(seed_mean_film(biased), reference, no_variance, spec, ZTestVariance::SeedMeans);
+  EXPECT_EQ(wrong.passed, 0u);
+  // The t distribution, not the normal: at t = 5 with 5 degrees of freedom p ≈ 0.0041
+  // (the normal would give 5.7e-7).
+  std::vector<Film> five;
+  for (double m : {-2.0, -1.0, 0.0, 1.0, 2.0, 0.0}) five.push_back(film_with(1, 1, m, 0.0, 2));
+  RgbImage shifted(1, 1), zero(1, 1);
+  // s² of the six means is 2, SE = sqrt(2/6); a reference −5·SE away gives t = 5.
+  shifted.at(0, 0) = dvec3(-5.0 * std::sqrt(2.0 / 6.0));
+  const ZTestOutcome t5 =
+      pixel_z_test(seed_mean_film(five), shifted, zero, spec, ZTestVariance::SeedMeans);
+  EXPECT_NEAR(t5.maps.p_value.at(0, 0).x, stats::student_t_two_sided_p(5.0, 5.0), 1e-9);
+  EXPECT_GT(t5.maps.p_value.at(0, 0).x, 1e-3);
+}
+
+// A heavy-tailed pixel: the short run missed the rare bright path, so its own s² is tiny and
+// its mean low. The reference, from the same estimator with far more samples, knows the spread.
+TEST(CheckConsistency, ReferenceSampleVarianceRaisesATooSmallOwnVariance) {
+  RgbImage reference(1, 1), reference_variance(1, 1);
+  reference.at(0, 0) = dvec3(1.0);
+  // 65,536 reference samples of per-sample variance 4: variance of its mean 4 / 65,536.
+  reference_variance.at(0, 0) = dvec3(4.0 / 65536.0);
+  const Film run = film_with(1, 1, 0.9, 0.05, 1024);
+  const ConsistencyGateSpec spec;
+  EXPECT_EQ(pixel_z_test(run, reference, reference_variance, spec).passed, 0u);
+  const Film raised = with_reference_sample_variance(run, reference_variance, 65536);
+  EXPECT_NEAR(raised.sample_variance(0, 0).y, 4.0, 1e-6);
+  EXPECT_NEAR(raised.mean(0, 0).y, 0.9, 1e-6);
+  // z = 0.1 / sqrt(4/1024 + 4/65536) ≈ 1.6: agrees.
+  EXPECT_EQ(pixel_z_test(raised, reference, reference_variance, spec).passed, 3u);
+  // A larger own variance is kept as it is.
+  const Film wide = film_with(1, 1, 0.9, 3.0, 1024);
+  EXPECT_NEAR(
+      with_reference_sample_variance(wide, reference_variance, 65536).sample_variance(0, 0).y,
+      wide.sample_variance(0, 0).y, 1e-9);
+}
+
 TEST(CheckConsistency, PassFractionThreshold) {
   ZTestOutcome outcome;
   outcome.tests = 10000;
@@ -359,11 +429,12 @@ TEST_F(CheckFaults, UnmodifiedAlgorithmsPassWithOtherSeeds) {
   EXPECT_FALSE(fs::exists(*root_ / "clean" / "path-furnace"));  // no maps for a pass
 }
 
-TEST_F(CheckFaults, AlbedoScaledFailsConsistencyAndBias) {
+TEST_F(CheckFaults, AlbedoScaledFailsImageMeanAndBias) {
   const CheckReport report = run_with(faults::Fault::AlbedoScaled, {"path", "whitted", "sppm"});
   EXPECT_FALSE(report.passed());
-  // Furnace: L = 1/(1 − 0.485) instead of 1/(1 − 0.5), 2.9% low against a tiny variance.
-  EXPECT_FALSE(gate_passed(report, "path-furnace", "consistency"));
+  // Furnace: L = 1/(1 − 0.485) instead of 1/(1 − 0.5), 2.9% low. Per pixel that is only about
+  // 1.7 standard errors at 8 × 64 samples, which the per-pixel Z-test cannot decide (its
+  // smallest detectable shift here is about 3 to 4 %, docs/check.md); the image mean can.
   EXPECT_FALSE(gate_passed(report, "whitted-cornell-box", "bias"));
   EXPECT_TRUE(gate_passed(report, "path-furnace", "finite"));
   // The aggregate gates: the furnace's image mean is 2.9% low, far outside its 0.05% noise;

@@ -77,6 +77,30 @@ TEST(CheckAggregate, ReferenceVarianceAddsToTheStandardErrorAndTheDegreesOfFreed
       1e-6);
 }
 
+// Every seed missed the same rare bright paths: the region means agree with each other and
+// are 3 % low together. The reference's variance, from the same estimator with N_ref = 64 N,
+// predicts one seed's variance of the region mean as 64 v_r, and the test then agrees.
+TEST(CheckAggregate, ReferenceVarianceRatioRaisesATooSmallSeedSpread) {
+  const std::vector<RgbImage> seeds = constant_seeds(2, 2, {0.969, 0.970, 0.971, 0.970});
+  const RgbImage reference = constant_image(2, 2, 1.0);
+  // v_r of the image mean = (1/n²) Σ var = var / n with n = 12 values: var = 12 · 2.5e-5.
+  const RgbImage reference_variance = constant_image(2, 2, 12.0 * 2.5e-5);
+  const RegionMeanTest measured =
+      region_mean_test(seeds, reference, reference_variance, whole_image(2, 2), 0.0, 1e-3);
+  EXPECT_FALSE(measured.passed);
+  EXPECT_FALSE(measured.seed_variance_from_reference);
+  const RegionMeanTest raised = region_mean_test(seeds, reference, reference_variance,
+                                                 whole_image(2, 2), 0.0, 1e-3, 1.0, 64.0);
+  EXPECT_TRUE(raised.seed_variance_from_reference);
+  // s² = 64 · 2.5e-5 = 1.6e-3, SE² = s²/4 + v_r = 4e-4 + 2.5e-5: SE ≈ 0.0206, t ≈ 1.46.
+  EXPECT_NEAR(raised.standard_error, std::sqrt(1.6e-3 / 4.0 + 2.5e-5), 1e-9);
+  EXPECT_TRUE(raised.passed);
+  // A real 30 % bias still fails with the raised spread.
+  EXPECT_FALSE(region_mean_test(constant_seeds(2, 2, {0.69, 0.70, 0.71, 0.70}), reference,
+                                reference_variance, whole_image(2, 2), 0.0, 1e-3, 1.0, 64.0)
+                   .passed);
+}
+
 TEST(CheckAggregate, RelativeToleranceIsSubtractedBeforeTheTest) {
   // Four seeds 2% above the reference with a tiny spread: significant without a tolerance,
   // within a 2.5% tolerance, and beyond a 1% tolerance by 1% of r, far outside the noise.

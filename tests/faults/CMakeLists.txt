@@ -164,13 +164,13 @@ gibench_add_fault(NAME radiosity_progressive_reflectance
   SOURCE algorithms/radiosity/progressive_solver.cpp
   LINE "      const Color gain = hierarchy_.patch_albedo(j) * (share / hierarchy_.patch_area(j));"
   REPLACEMENT "      const Color gain = 0.97f * hierarchy_.patch_albedo(j) * (share / hierarchy_.patch_area(j));"
-  EXPECT radiosity-furnace:consistency radiosity-furnace:image_mean)
+  EXPECT radiosity-furnace:image_mean radiosity-furnace:block_means)
 gibench_add_fault(NAME radiosity_hierarchical_form_factor
   SOURCE algorithms/radiosity/form_factors.cpp
   LINE "  out.with_visibility = static_cast<float>(visible / samples);"
   REPLACEMENT "  out.with_visibility = static_cast<float>(0.97 * visible / samples);"
-  EXPECT radiosity-hierarchical-furnace:consistency
-         radiosity-hierarchical-furnace:image_mean)
+  EXPECT radiosity-hierarchical-furnace:image_mean
+         radiosity-hierarchical-furnace:block_means)
 
 add_test(NAME faults_link_maps
          COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_link_maps.cmake
