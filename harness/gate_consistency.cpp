@@ -145,10 +145,9 @@ GateResult consistency_gate(const ZTestOutcome& outcome, const ConsistencyGateSp
   result.passed = outcome.pass_fraction >= spec.pass_fraction;
   result.measured =
       fmt::format("{:.2f}% of {} pixel tests pass", 100.0 * outcome.pass_fraction, outcome.tests);
-  result.criterion =
-      fmt::format(">= {:.2f}% with p > {:.3g}{}", 100.0 * spec.pass_fraction,
-                  outcome.alpha_per_test,
-                  outcome.variance_source == ZTestVariance::SeedMeans ? " (t over the seeds)" : "");
+  result.criterion = fmt::format(
+      ">= {:.2f}% with p > {:.3g}{}", 100.0 * spec.pass_fraction, outcome.alpha_per_test,
+      outcome.variance_source == ZTestVariance::SeedMeans ? " (t over the seeds)" : "");
   result.record = {{"variance_source", z_test_variance_name(outcome.variance_source)},
                    {"tests", outcome.tests},
                    {"passed", outcome.passed},
