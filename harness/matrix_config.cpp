@@ -145,7 +145,7 @@ MatrixConfig load_matrix_config(const fs::path& file) {
 }
 
 MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
-  // Sized to finish in about four minutes on a 2-core machine: every algorithm variant, on the
+  // Sized to finish in well under five minutes on a 2-core machine: every algorithm variant, on the
   // Cornell box, its spheres variant, the furnace and a point-light caustic (where photon
   // mapping shines and the path tracer cannot go), at 128x128, at two equal-sample and two
   // equal-time budgets, two seeds each. A time budget covers prepare + render and ends within
@@ -153,7 +153,9 @@ MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
   // algorithms run with finer passes than their defaults: SPPM traces 20,000 photons per pass
   // (about 25 ms here), progressive radiosity shoots 16 patches per pass, and photon mapping
   // gathers with one ray per camera sample (a pass of 1 sample per pixel with 8 gather rays
-  // takes about 0.6 s at this resolution, longer than the shorter budget allows).
+  // takes about 0.6 s at this resolution, longer than the shorter budget allows). The
+  // references are the committed pins (docs/references.md), so no reference is rendered:
+  // measured at 3 min 11 s on 2 cores (docs/performance.md, "The matrix harness").
   const json config = {
       {"format", 1},
       {"name", "default"},

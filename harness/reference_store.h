@@ -1,4 +1,4 @@
-// High-sample references with provenance, kept in a store keyed by content hash (issue 6).
+// High-sample references with provenance, kept in a store keyed by content hash.
 //
 // Layout: STORE/references/<key>/reference.exr (mean R, G, B and the variance of the mean
 // variance.R, .G, .B) and provenance.json, written last. The key hashes everything that
