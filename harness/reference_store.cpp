@@ -7,12 +7,12 @@
 #include <cerrno>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 
 #include "algorithms/registry.h"
 #include "common/content_hash.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/json_reader.h"
 #include "harness/pinned_reference.h"
 #include "harness/reference_exr.h"
 #include "harness/render_job.h"
@@ -39,8 +39,7 @@ std::optional<Reference> load_stored(const fs::path& folder, const std::string& 
     return std::nullopt;
   }
   try {
-    std::ifstream in(ref.provenance_file);
-    ref.provenance = json::parse(in);
+    ref.provenance = load_json_file(ref.provenance_file);
   } catch (const std::exception&) {
     reason = "provenance.json is corrupt";
     return std::nullopt;

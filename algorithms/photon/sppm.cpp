@@ -2,6 +2,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <array>
 #include <memory>
 #include <mutex>
 
@@ -61,7 +62,7 @@ void StochasticProgressivePhotonMapper::prepare(const SceneView& view, const Set
   pixels_.clear();
   visible_.clear();
   camera_counters_ = {};
-  photon_rays_ = photons_emitted_ = photons_stored_ = photons_gathered_ = 0;
+  photon_rays_ = photons_emitted_ = photons_stored_ = photons_gathered_ = clearance_rays_ = 0;
   peak_map_bytes_ = 0;
 }
 
@@ -94,24 +95,36 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   const Camera& camera = *camera_;
   const uint64_t w = static_cast<uint64_t>(width);
   std::vector<Color> pass_direct(pixels_.size(), Color(0.0f));
+  // c₊ and c₋ of each visible point (sppm.h).
+  std::vector<std::array<float, 2>> pass_clearance(pixels_.size(), {kInfinity, kInfinity});
   std::mutex mutex;
 
-  // 1. Visible points and their direct light.
+  // 1. Visible points, their direct light and their clearance (sppm.h).
   for_each_tile(width, height, [&](const Tile& tile) {
     CameraRayCounters counters;
+    uint64_t clearance_rays = 0;
     for_each_camera_sample(
         tile, width, camera, seed_, kCameraStream, pass, 1,
         [&](int, int, uint64_t pixel, const Ray& ray, Sampler& sampler) {
           VisiblePoint vp = trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters);
           Color direct = vp.emitted;
-          if (vp.found)
+          if (vp.found) {
             direct +=
                 vp.throughput * direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters);
+            for (int side = 0; side < 2; ++side) {
+              Ray probe = view_->spawn_ray(
+                  vp.hit, side == 0 ? vp.hit.geometric_normal : -vp.hit.geometric_normal);
+              probe.t_max = pixels_[pixel].radius;
+              pass_clearance[pixel][side] = view_->nearest_hit_distance(probe);
+              ++clearance_rays;
+            }
+          }
           pass_direct[pixel] = direct;
           visible_[pixel] = vp;
         });
     std::lock_guard lock(mutex);
     camera_counters_.add(counters);
+    clearance_rays_ += clearance_rays;
   });
 
   // 2. The photon pass.
@@ -137,8 +150,13 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
         Color flux(0.0f);
         uint64_t count = 0;
         if (vp.found) {
+          const float highest = 0.5f * pass_clearance[pixel][0];
+          const float lowest = -0.5f * pass_clearance[pixel][1];
+          const vec3& normal = vp.hit.geometric_normal;
           for (const auto& map : maps) {
             map->for_each_within(vp.hit.position, state.radius, [&](const Photon& photon, float) {
+              const float lift = dot(photon.point() - vp.hit.position, normal);
+              if (lift > highest || lift < lowest) return;  // another surface's photon
               flux += photon_reflection_weight(vp.hit, vp.wo, photon.incident_direction()) *
                       photon.flux();
               ++count;
@@ -206,11 +224,13 @@ nlohmann::json StochasticProgressivePhotonMapper::stats() const {
       pixels_.size() * sizeof(PixelState) + visible_.size() * sizeof(VisiblePoint);
   return {
       {"passes", passes_done_},
-      {"rays_cast", c.camera_rays + c.specular_rays + c.shadow_rays + photon_rays_},
+      {"rays_cast",
+       c.camera_rays + c.specular_rays + c.shadow_rays + photon_rays_ + clearance_rays_},
       {"camera_rays", c.camera_rays},
       {"specular_rays", c.specular_rays},
       {"shadow_rays", c.shadow_rays},
       {"photon_rays", photon_rays_},
+      {"clearance_rays", clearance_rays_},
       {"photons_emitted", photons_emitted_},
       {"photons_stored", photons_stored_},
       {"photons_gathered", photons_gathered_},

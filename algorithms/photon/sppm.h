@@ -23,6 +23,15 @@
 //     (the radius reduction and flux correction of progressive photon mapping,
 //     Hachisuka, Ogaki & Jensen 2008, kept per pixel):
 //         N' = N + α M,   r' = r sqrt(N' / (N + M)),   τ' = (τ + Φ_new) · r'² / r²
+//     A gather sphere that reaches another surface would take that surface's photons for
+//     its own: a diffuse shell 4e-5 outside an emitting sphere, lit on its outside by
+//     nothing, gathered the photons that landed on the emitter inside (docs/stress.md,
+//     "concentric-spheres"). So each visible point measures its clearance: the distances
+//     c₊ and c₋ to the nearest surface along +n and −n (two probe rays, at most r long;
+//     n the geometric normal). A photon at height h = (p − x)·n is gathered only when
+//     −c₋/2 ≤ h ≤ c₊/2, i.e. when it lies nearer x's tangent plane than the other surface.
+//     Nothing is rejected where no surface lies within r along the normal; on a curved
+//     surface the photon's own sag h ≈ d²/2R falls with r, so the estimate stays consistent.
 // After n passes the pixel estimate is  L = L_d / n + τ / (n π r²)  (each pass's photon
 // powers sum to the lights' power once, so τ is divided by the pass count).
 //
@@ -78,6 +87,7 @@ class StochasticProgressivePhotonMapper final : public Algorithm {
   std::vector<PixelState> pixels_;
   std::vector<VisiblePoint> visible_;
   CameraRayCounters camera_counters_;
+  uint64_t clearance_rays_ = 0;
   uint64_t photon_rays_ = 0, photons_emitted_ = 0, photons_stored_ = 0, photons_gathered_ = 0;
   size_t peak_map_bytes_ = 0;
 };
