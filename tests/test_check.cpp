@@ -146,10 +146,10 @@ TEST(CheckConsistency, SeedMeansJudgeCorrelatedPassesByTheirSpread) {
   EXPECT_EQ(seeds.passed, seeds.tests);
   EXPECT_TRUE(consistency_gate(seeds, spec).passed);
   EXPECT_EQ(consistency_gate(seeds, spec).record["variance_source"], "seed means");
-  EXPECT_NEAR(seeds.maps.p_value.at(0, 0).x,
-              stats::student_t_two_sided_p((6.02 / 6.0 - 0.98) / std::sqrt(0.0055333 / 5.0 / 6.0),
-                                           5.0),
-              1e-4);
+  EXPECT_NEAR(
+      seeds.maps.p_value.at(0, 0).x,
+      stats::student_t_two_sided_p((6.02 / 6.0 - 0.98) / std::sqrt(0.0055333 / 5.0 / 6.0), 5.0),
+      1e-4);
 
   // The same runs 30 % too bright: ȳ ≈ 1.3, s ≈ 0.045, t ≈ 17 with 5 degrees of freedom.
   std::vector<Film> biased;
