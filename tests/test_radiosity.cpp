@@ -454,6 +454,42 @@ TEST(RadiositySolver, AmbientTermBringsAnEarlyImageCloserToTheSolution) {
       << without << " " << with << " " << expected;
 }
 
+// A closed sphere emitting on both sides (the white furnace): the outside's emission leaves
+// into nothing, so the ambient term must average over the inside only. Averaged over both
+// sides, as Cohen et al.'s closed-room formula would, it came out half of what is unshot
+// inside, and at ρ = 0.9 after a few shots the image sat near half of L = E / (1 − ρ).
+TEST(RadiositySolver, AmbientTermLeavesOutLightThatEscapesAClosedEmitter) {
+  Scene scene;
+  add_material(scene, MaterialKind::Diffuse, Color(0.9f));
+  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
+  const SceneView view(scene);
+  const PatchHierarchy hierarchy(scene, 32);
+  const PatchLocator locator(hierarchy);
+  ProgressiveSolver::Options options;
+  options.rays_per_shot = 4096;
+  options.ambient_correction = true;
+  options.emission.assign(hierarchy.patch_count(), Color(1.0f));  // both sides emit
+  ProgressiveSolver solver(view, hierarchy, locator, options);
+  // Every outside patch shoots first (equal power, lower index) and its rays leave; then
+  // a few inside patches shoot.
+  size_t outside = 0;
+  for (size_t p = 0; p < hierarchy.patch_count(); ++p) outside += hierarchy.patch(p).side != 1;
+  solver.shoot(outside + 8);
+  double inside_area = 0.0, with = 0.0, without = 0.0;
+  const std::vector<Color> shown = solver.patch_radiosity();
+  for (size_t p = 0; p < hierarchy.patch_count(); ++p) {
+    if (hierarchy.patch(p).side != 1) continue;
+    inside_area += hierarchy.patch_area(p);
+    with += shown[p].g * hierarchy.patch_area(p);
+    without += solver.radiosity()[p].g * hierarchy.patch_area(p);
+  }
+  with /= inside_area;
+  without /= inside_area;
+  const double expected = 1.0 / (1.0 - 0.9);
+  EXPECT_LT(without, 0.5 * expected);  // far from converged: the term has work to do
+  EXPECT_NEAR(with, expected, 0.02 * expected) << "without the term: " << without;
+}
+
 // Point lights are shot directly to the patches: the power they give a square of half-size
 // a under a light at height h is ρ·I·Ω, with Ω = 4 asin(a² / (a² + h²)) the square's solid
 // angle seen from above its centre.

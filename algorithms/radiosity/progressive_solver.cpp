@@ -25,6 +25,7 @@ ProgressiveSolver::ProgressiveSolver(const SceneView& view, const PatchHierarchy
   direct_.assign(n, Color(0.0f));
   unshot_emitted_.assign(n, Color(0.0f));
   unshot_reflected_.assign(n, Color(0.0f));
+  received_.assign(n, 0);
   const std::vector<Color> from_points = reflected_point_light_radiosity(
       view, hierarchy, options_.point_light_samples, options_.seed, counters_);
   for (size_t p = 0; p < n; ++p) {
@@ -34,6 +35,7 @@ ProgressiveSolver::ProgressiveSolver(const SceneView& view, const PatchHierarchy
     direct_[p] = from_points[p];
     unshot_emitted_[p] = emitted;
     unshot_reflected_[p] = from_points[p];
+    received_[p] = is_black(from_points[p]) ? 0 : 1;
   }
   for (size_t p = 0; p < n; ++p)
     initial_residual_ += channel_sum(unshot_emitted_[p] + unshot_reflected_[p]) *
@@ -107,6 +109,7 @@ void ProgressiveSolver::shoot(uint64_t steps) {
       radiosity_[j] += received;
       direct_[j] += gain * emitted;
       unshot_reflected_[j] += received;
+      received_[j] = 1;
       kept_power += channel_sum(received) * static_cast<double>(hierarchy_.patch_area(j));
     }
     residual_ += kept_power - shot_power;
@@ -116,13 +119,14 @@ void ProgressiveSolver::shoot(uint64_t steps) {
 
 std::vector<Color> ProgressiveSolver::ambient_correction() const {
   // Cohen et al. average over the whole environment. Here every surface has two sides, and
-  // a side no light has reached yet (the outside of a closed room) is not part of the
-  // environment the unshot light will spread over, so only patches with some radiosity
-  // count, and only they get the term.
+  // a side no light has reached (the outside of a closed room, the outside of an emitting
+  // sphere, whose emission leaves into nothing) is not part of the environment the unshot
+  // light will spread over: only patches that have received light count, and only they get
+  // the term (progressive_solver.h).
   dvec3 unshot(0.0), reflectance(0.0);
   double area = 0.0;
   for (size_t p = 0; p < radiosity_.size(); ++p) {
-    if (is_black(radiosity_[p])) continue;
+    if (!received_[p]) continue;
     const double a = static_cast<double>(hierarchy_.patch_area(p));
     unshot += a * dvec3(unshot_emitted_[p] + unshot_reflected_[p]);
     reflectance += a * dvec3(hierarchy_.patch_albedo(p));
@@ -136,7 +140,7 @@ std::vector<Color> ProgressiveSolver::ambient_correction() const {
   if (glm::any(glm::lessThanEqual(one_minus_reflectance, dvec3(0.0)))) return out;
   const dvec3 ambient = (unshot / area) / one_minus_reflectance;
   for (size_t p = 0; p < out.size(); ++p)
-    if (!is_black(radiosity_[p])) out[p] = hierarchy_.patch_albedo(p) * Color(ambient);
+    if (received_[p]) out[p] = hierarchy_.patch_albedo(p) * Color(ambient);
   return out;
 }
 
@@ -160,7 +164,8 @@ size_t ProgressiveSolver::bytes() const {
   return (radiosity_.capacity() + direct_.capacity() + unshot_emitted_.capacity() +
           unshot_reflected_.capacity()) *
              sizeof(Color) +
-         ray_targets_.capacity() * sizeof(int32_t);
+         ray_targets_.capacity() * sizeof(int32_t) + hit_counts_.capacity() * sizeof(uint32_t) +
+         received_.capacity();
 }
 
 }  // namespace gibench::radiosity

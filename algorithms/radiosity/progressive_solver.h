@@ -10,6 +10,10 @@
 //
 // The ambient term (their eq. 7) estimates the light that has not been shot yet for
 // display: ambient = R · Σ ΔB_i A_i / Σ A_i with R = 1 / (1 − ρ_avg), added as ρ_i·ambient.
+// The sums run over the environment that exchanges light: the patches that have received
+// some (from a shot or a point light). Cohen et al. assume a closed room; here every
+// surface has two sides, and the outside of a closed emitting sphere emits into nothing.
+// Counted in, its unshot emission would halve the term (docs/stress.md).
 //
 // Radiosity is tracked in two parts for the renderer's direct-lighting mode: `direct` (light
 // arriving straight from an emitter or a point light) and the rest.
@@ -73,6 +77,7 @@ class ProgressiveSolver final : public RadiositySolver {
   std::vector<Color> unshot_emitted_, unshot_reflected_;
   std::vector<int32_t> ray_targets_;  // receiving patch per ray of one shot (reused)
   std::vector<uint32_t> hit_counts_;  // rays of one shot received per patch (reused, zeroed)
+  std::vector<uint8_t> received_;     // 1 once a patch has received light (the ambient term)
   double initial_residual_ = 0.0;
   double residual_ = 0.0;  // kept up to date by every shot
   uint64_t shots_ = 0;
