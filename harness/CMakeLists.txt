@@ -5,6 +5,8 @@ add_library(gibench_harness STATIC
   render_session.cpp
   time_budget.cpp
   render_job.cpp
+  version_info.cpp
+  cli_spelling.cpp
   render_command.cpp
   listing_commands.cpp
   matrix_command.cpp

@@ -8,7 +8,9 @@
 
 #include "common/input_error.h"
 #include "common/settings.h"
+#include "harness/cli_spelling.h"
 #include "harness/commands.h"
+#include "harness/version_info.h"
 
 #ifndef GIBENCH_SOURCE_SCENES_DIR
 #define GIBENCH_SOURCE_SCENES_DIR "scenes"
@@ -26,6 +28,9 @@ int main(int argc, char** argv) {
       "gibench — measures what global-illumination algorithms cost and how wrong "
       "they are.\nExit codes: 0 ok, 1 failed run, 2 bad usage or input."};
   app.require_subcommand(1);
+  app.set_version_flag(
+      "--version", [] { return version_text(); },
+      "Print the code version, the libraries, the CPU and Embree's ISA on it");
 
   // render
   RenderRequest request;
@@ -219,11 +224,17 @@ int main(int argc, char** argv) {
   stress->add_flag("--mutate", stress_options.mutate,
                    "Run each case's deliberately broken input; exit 0 when every one fails");
 
+  if (const auto error = misspelling_error(app, argc, argv)) {
+    std::fprintf(stderr, "%s\n", error->c_str());
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);

@@ -53,6 +53,15 @@ touch "$fixtures/a-file"
 render=(render --algorithm path --spp 1 --output "$work/out/r.exr")
 f=$scenes/furnace.json
 
+# Misspelt commands and options: named, with the nearest spelling.
+expect_2 "unknown command" "unknown command 'rendr' (did you mean 'render'?)" rendr --scene "$f"
+expect_2 "unknown command lists the commands" "the commands are render, reference, matrix" mtrix
+expect_2 "misspelt option" "gibench render: unknown option '--scen' (did you mean '--scene'?)" \
+  "${render[@]}" --scen "$f"
+expect_2 "misspelt option with =" "unknown option '--resolutoin' (did you mean '--resolution'?)" \
+  "${render[@]}" --scene "$f" --resolutoin=8x8
+expect_2 "misspelt top-level flag" "unknown option '--verison' (did you mean '--version'?)" --verison
+
 # render: scene files
 expect_2 "render missing scene" "no-such.json" "${render[@]}" --scene "$fixtures/no-such.json"
 expect_2 "render scene is a folder" "a-folder.json" "${render[@]}" --scene "$fixtures/a-folder.json"

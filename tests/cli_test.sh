@@ -16,6 +16,17 @@ scenes=$source_dir/scenes
 run render --scene "$scenes/furnace.json" --algorithm path --spp 4 --resolution 16x8 \
   --seed 3 --set max_bounces=3 --variance --output "$work/out/f.exr"
 check "render exits 0" [ "$status" -eq 0 ]
+
+"$gibench" --version >"$work/version" 2>&1
+status=$?
+check "--version exits 0" [ "$status" -eq 0 ]
+check "--version names the code, the libraries and Embree's ISA" python3 - "$work/version" <<'PY'
+import re, sys
+text = open(sys.argv[1]).read()
+for pattern in (r"^gibench [0-9a-f]{7,}", r"^Embree 3\.", r"^oneTBB ", r"^OpenImageIO ",
+                r"^CPU: .*hardware threads; Embree kernels: (AVX-512|AVX/AVX2|SSE)"):
+    assert re.search(pattern, text, re.M), (pattern, text)
+PY
 check "render writes exr" [ -s "$work/out/f.exr" ]
 check "render writes png" [ -s "$work/out/f.png" ]
 check "render writes json" [ -s "$work/out/f.json" ]
