@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
+#include <optional>
+
 #include "algorithms/radiosity/form_factors.h"
 #include "algorithms/radiosity/progressive_solver.h"
 #include "algorithms/radiosity/radiosity.h"
@@ -416,40 +418,57 @@ TEST(RadiositySolver, InsideSphereMatchesClosedForm) {
   EXPECT_GT(broken_z, broken_limit);
 }
 
+// A diffuse sphere of albedo ρ in 32 patches per side, for the ambient-term tests: the
+// solver's options with the ambient term on, and the area mean of the inside's radiosity.
+struct AmbientSphere {
+  explicit AmbientSphere(float albedo) {
+    add_material(scene, MaterialKind::Diffuse, Color(albedo));
+    scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
+    view.emplace(scene);
+    hierarchy.emplace(scene, 32);
+    locator.emplace(*hierarchy);
+    options.rays_per_shot = 4096;
+    options.ambient_correction = true;
+    for (size_t p = 0; p < hierarchy->patch_count(); ++p)
+      if (inside(p)) inside_area += hierarchy->patch_area(p);
+  }
+  bool inside(size_t p) const { return hierarchy->patch(p).side == 1; }
+  double inside_mean(const std::vector<Color>& b) const {
+    double sum = 0.0;
+    for (size_t p = 0; p < b.size(); ++p)
+      if (inside(p)) sum += b[p].g * hierarchy->patch_area(p);
+    return sum / inside_area;
+  }
+  ProgressiveSolver solver() const {
+    return ProgressiveSolver(*view, *hierarchy, *locator, options);
+  }
+
+  Scene scene;
+  std::optional<SceneView> view;
+  std::optional<PatchHierarchy> hierarchy;
+  std::optional<PatchLocator> locator;
+  ProgressiveSolver::Options options;
+  double inside_area = 0.0;
+};
+
 TEST(RadiositySolver, AmbientTermBringsAnEarlyImageCloserToTheSolution) {
   // Cohen et al. 1988, eq. 7: after a few shots, B + ρ·ambient is nearer the converged
   // area-mean radiosity than B alone.
-  Scene scene;
-  add_material(scene, MaterialKind::Diffuse, Color(0.8f));
-  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
-  const SceneView view(scene);
-  const PatchHierarchy hierarchy(scene, 32);
-  const PatchLocator locator(hierarchy);
-  ProgressiveSolver::Options options;
-  options.rays_per_shot = 4096;
-  options.ambient_correction = true;
-  options.emission.assign(hierarchy.patch_count(), Color(0.0f));
-  double inside_area = 0.0, emitted = 0.0;
-  for (size_t p = 0; p < hierarchy.patch_count(); ++p) {
-    if (hierarchy.patch(p).side != 1) continue;
-    inside_area += hierarchy.patch_area(p);
-    if (hierarchy.patch(p).z0 >= 0.5f) {
-      options.emission[p] = Color(1.0f);
-      emitted += hierarchy.patch_area(p);
+  AmbientSphere sphere(0.8f);
+  sphere.options.emission.assign(sphere.hierarchy->patch_count(), Color(0.0f));
+  double emitted = 0.0;
+  for (size_t p = 0; p < sphere.hierarchy->patch_count(); ++p) {
+    if (sphere.inside(p) && sphere.hierarchy->patch(p).z0 >= 0.5f) {
+      sphere.options.emission[p] = Color(1.0f);
+      emitted += sphere.hierarchy->patch_area(p);
     }
   }
-  ProgressiveSolver solver(view, hierarchy, locator, options);
+  ProgressiveSolver solver = sphere.solver();
   solver.shoot(12);
   // Converged area mean inside: mean E / (1 − ρ).
-  const double expected = emitted / inside_area / (1.0 - 0.8);
-  const auto inside_mean = [&](const std::vector<Color>& b) {
-    double sum = 0.0;
-    for (size_t p = 0; p < b.size(); ++p)
-      if (hierarchy.patch(p).side == 1) sum += b[p].g * hierarchy.patch_area(p);
-    return sum / inside_area;
-  };
-  const double without = inside_mean(solver.radiosity());
-  const double with = inside_mean(solver.patch_radiosity());
+  const double expected = emitted / sphere.inside_area / (1.0 - 0.8);
+  const double without = sphere.inside_mean(solver.radiosity());
+  const double with = sphere.inside_mean(solver.patch_radiosity());
   EXPECT_LT(std::fabs(with - expected), 0.5 * std::fabs(without - expected))
       << without << " " << with << " " << expected;
 }
@@ -459,32 +478,16 @@ TEST(RadiositySolver, AmbientTermBringsAnEarlyImageCloserToTheSolution) {
 // sides, as Cohen et al.'s closed-room formula would, it came out half of what is unshot
 // inside, and at ρ = 0.9 after a few shots the image sat near half of L = E / (1 − ρ).
 TEST(RadiositySolver, AmbientTermLeavesOutLightThatEscapesAClosedEmitter) {
-  Scene scene;
-  add_material(scene, MaterialKind::Diffuse, Color(0.9f));
-  scene.shapes.push_back(make_sphere(vec3(0.0f), 1.0f, 0));
-  const SceneView view(scene);
-  const PatchHierarchy hierarchy(scene, 32);
-  const PatchLocator locator(hierarchy);
-  ProgressiveSolver::Options options;
-  options.rays_per_shot = 4096;
-  options.ambient_correction = true;
-  options.emission.assign(hierarchy.patch_count(), Color(1.0f));  // both sides emit
-  ProgressiveSolver solver(view, hierarchy, locator, options);
+  AmbientSphere sphere(0.9f);
+  sphere.options.emission.assign(sphere.hierarchy->patch_count(), Color(1.0f));  // both sides
+  ProgressiveSolver solver = sphere.solver();
   // Every outside patch shoots first (equal power, lower index) and its rays leave; then
   // a few inside patches shoot.
   size_t outside = 0;
-  for (size_t p = 0; p < hierarchy.patch_count(); ++p) outside += hierarchy.patch(p).side != 1;
+  for (size_t p = 0; p < sphere.hierarchy->patch_count(); ++p) outside += !sphere.inside(p);
   solver.shoot(outside + 8);
-  double inside_area = 0.0, with = 0.0, without = 0.0;
-  const std::vector<Color> shown = solver.patch_radiosity();
-  for (size_t p = 0; p < hierarchy.patch_count(); ++p) {
-    if (hierarchy.patch(p).side != 1) continue;
-    inside_area += hierarchy.patch_area(p);
-    with += shown[p].g * hierarchy.patch_area(p);
-    without += solver.radiosity()[p].g * hierarchy.patch_area(p);
-  }
-  with /= inside_area;
-  without /= inside_area;
+  const double with = sphere.inside_mean(solver.patch_radiosity());
+  const double without = sphere.inside_mean(solver.radiosity());
   const double expected = 1.0 / (1.0 - 0.9);
   EXPECT_LT(without, 0.5 * expected);  // far from converged: the term has work to do
   EXPECT_NEAR(with, expected, 0.02 * expected) << "without the term: " << without;

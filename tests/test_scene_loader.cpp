@@ -753,21 +753,30 @@ TEST(SceneMeshes, ObjNormalsOnlyWhenEveryCornerHasOne) {
             2u);
 }
 
-TEST(SceneMeshes, ObjErrorsNameTheObjFile) {
-  TempDir dir;
-  dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+// The InputError of loading a scene whose one mesh shape reads `obj_text` from bad.obj in
+// `dir`; fails the test when the scene loads.
+InputError error_of_scene_with_obj(TempDir& dir, const std::string& obj_text) {
+  dir.write("bad.obj", obj_text);
   json j = base_scene();
   j["shapes"] = json::array({{{"type", "mesh"}, {"material", "white"}, {"file", "bad.obj"}}});
   const fs::path scene_file = dir.write("scene.json", j.dump());
   try {
     load_scene(scene_file);
-    FAIL() << "expected an InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(e.file(), (dir.path() / "bad.obj").string());
-    EXPECT_CONTAINS(e.detail(), "vertex 7");
-    EXPECT_CONTAINS(e.detail(), "shapes[0].file");
-    EXPECT_CONTAINS(e.detail(), "scene.json");
+    return e;
   }
+  ADD_FAILURE() << "expected an InputError";
+  return InputError("", "", "");
+}
+
+TEST(SceneMeshes, ObjErrorsNameTheObjFile) {
+  TempDir dir;
+  const InputError through_scene =
+      error_of_scene_with_obj(dir, "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 7\n");
+  EXPECT_EQ(through_scene.file(), (dir.path() / "bad.obj").string());
+  EXPECT_CONTAINS(through_scene.detail(), "vertex 7");
+  EXPECT_CONTAINS(through_scene.detail(), "shapes[0].file");
+  EXPECT_CONTAINS(through_scene.detail(), "scene.json");
   for (const char* bad : {"v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n",  // OBJ indices start at 1
                           "v 0 0 0\nv 1 0 0\n",                    // no faces
                           "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 0\nf 1//1 2//1 3//1\n"}) {
@@ -807,17 +816,10 @@ TEST(SceneMeshes, ObjNumbersThatAreNotFiniteNameTheirLine) {
             1u);
   // Through a scene file, the message names the OBJ, its line and the JSON path.
   TempDir dir;
-  dir.write("bad.obj", "v 0 0 0\nv nan 1 0\nv 1 0 0\nf 1 2 3\n");
-  json j = base_scene();
-  j["shapes"] = json::array({{{"type", "mesh"}, {"material", "white"}, {"file", "bad.obj"}}});
-  const fs::path scene_file = dir.write("scene.json", j.dump());
-  try {
-    load_scene(scene_file);
-    FAIL() << "expected an InputError";
-  } catch (const InputError& e) {
-    EXPECT_CONTAINS(e.what(), "bad.obj: line 2: 'nan'");
-    EXPECT_CONTAINS(e.what(), "shapes[0].file");
-  }
+  const InputError through_scene =
+      error_of_scene_with_obj(dir, "v 0 0 0\nv nan 1 0\nv 1 0 0\nf 1 2 3\n");
+  EXPECT_CONTAINS(through_scene.what(), "bad.obj: line 2: 'nan'");
+  EXPECT_CONTAINS(through_scene.what(), "shapes[0].file");
 }
 
 // ---------------------------------------------------------------------------------------
