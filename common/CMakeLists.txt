@@ -15,6 +15,7 @@ add_library(gibench_common STATIC
   obj_mesh.cpp
   sampling.cpp
   scene.cpp
+  render_frame.cpp
   scene_extent.cpp
   scene_loader.cpp
   settings.cpp

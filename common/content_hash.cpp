@@ -93,6 +93,12 @@ void add_shapes(ContentHasher& h, const std::vector<Shape>& shapes) {
 std::string scene_content_hash(const Scene& scene) {
   ContentHasher h;
   h.add(std::string_view("gibench scene content v1"));
+  // A scene rendered in a shifted frame hashes its origin too; with the world origin (every
+  // scene near it) the hash is that of the file's own coordinates.
+  if (scene.world_origin != dvec3(0.0)) {
+    h.add(std::string_view("render frame origin"));
+    h.add_bytes(&scene.world_origin[0], sizeof(dvec3));
+  }
   const CameraDesc& c = scene.camera;
   h.add(c.position);
   h.add(c.direction);

@@ -461,6 +461,16 @@ vec3 JsonValue::as_vec3(const Range& component_range) const {
   return out;
 }
 
+dvec3 JsonValue::as_dvec3() const {
+  if (!value_->is_array() || value_->size() != 3) fail_expected(vec3_expected({}));
+  dvec3 out;
+  for (int i = 0; i < 3; ++i) {
+    const auto index = static_cast<size_t>(i);
+    out[i] = child((*value_)[index], json_index_path(path_, index)).as_double();
+  }
+  return out;
+}
+
 vec3 JsonValue::as_direction() const {
   const vec3 v = as_vec3();
   // Length in double: a float dot product can overflow (1e20) or underflow (1e-20) although
@@ -595,6 +605,9 @@ std::string JsonObject::get_nonempty_string(std::string_view key) {
 }
 vec3 JsonObject::get_vec3(std::string_view key, const Range& component_range) {
   return required(key, vec3_expected(component_range)).as_vec3(component_range);
+}
+dvec3 JsonObject::get_dvec3(std::string_view key) {
+  return required(key, vec3_expected({})).as_dvec3();
 }
 vec3 JsonObject::get_direction(std::string_view key) {
   return required(key, "an array of 3 numbers, not all zero").as_direction();

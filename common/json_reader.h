@@ -110,6 +110,9 @@ class JsonValue {
   std::string as_nonempty_string() const;
   // An array of exactly 3 numbers, each in `component_range`.
   vec3 as_vec3(const Range& component_range = {}) const;
+  // An array of exactly 3 finite numbers, kept in double (positions, before the render frame
+  // rounds them to float: common/render_frame.h).
+  dvec3 as_dvec3() const;
   // A vec3 with non-zero (finite) length, returned normalised.
   vec3 as_direction() const;
   // A string from `choices`; returns its index. Misspellings get a suggestion.
@@ -169,6 +172,7 @@ class JsonObject {
   std::string get_string(std::string_view key);
   std::string get_nonempty_string(std::string_view key);
   vec3 get_vec3(std::string_view key, const Range& component_range = {});
+  dvec3 get_dvec3(std::string_view key);
   vec3 get_direction(std::string_view key);
   template <class T>
   T get_enum(std::string_view key, const std::vector<std::pair<std::string, T>>& table) {

@@ -107,6 +107,10 @@ struct LoadReport {
 struct Scene {
   std::string source_file;
   SceneMetadata metadata;
+  // Every position in this Scene (camera, shapes, instances, point lights) is the world
+  // position minus world_origin, subtracted in double and rounded to float once: the render
+  // frame of common/render_frame.h. Zero unless the camera is far from the world origin.
+  dvec3 world_origin{0.0};
   CameraDesc camera;
   std::vector<Material> materials;
   std::vector<Shape> shapes;  // top-level shapes in world space

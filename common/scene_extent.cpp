@@ -46,37 +46,40 @@ float farthest_coordinate(const Box& box, const mat4& to_world) {
   return farthest;
 }
 
+// `origin`: what the render frame is centred on (common/render_frame.h).
 void refuse_if_far(float coordinate, const std::string& file, const std::string& where,
-                   const std::string& what) {
+                   const std::string& what, const char* origin) {
   if (!(coordinate <= kMaxSceneCoordinate))
     throw InputError(file, where,
-                     fmt::format("{} reaches {:.3g} from the origin; gibench refuses coordinates "
-                                 "beyond {:.0e} because Embree 3 reports false hits from about "
-                                 "1e11 on: move the scene towards the origin",
-                                 what, coordinate, kMaxSceneCoordinate));
+                     fmt::format("{} reaches {:.3g} from {}; gibench refuses coordinates "
+                                 "beyond {:.0e} of the frame it renders in because Embree 3 "
+                                 "reports false hits from about 1e11 on: move it nearer",
+                                 what, coordinate, origin, kMaxSceneCoordinate));
 }
 
 }  // namespace
 
 void check_scene_extent(const Scene& scene, const std::string& file) {
-  refuse_if_far(max_component(glm::abs(scene.camera.position)), file, "camera.position",
-                "the camera");
+  const char* origin = scene.world_origin == dvec3(0.0) ? "the origin" : "the camera";
+  const auto refuse = [&](float coordinate, const std::string& where, const std::string& what) {
+    refuse_if_far(coordinate, file, where, what, origin);
+  };
+  refuse(max_component(glm::abs(scene.camera.position)), "camera.position", "the camera");
   for (const Shape& shape : scene.shapes) {
     const Box box = shape_bounds(shape);
-    if (!box.empty())
-      refuse_if_far(farthest_coordinate(box, mat4(1.0f)), file, shape.json_path, "this shape");
+    if (!box.empty()) refuse(farthest_coordinate(box, mat4(1.0f)), shape.json_path, "this shape");
   }
   for (const Instance& instance : scene.instances) {
     for (const Shape& shape : scene.prototypes[instance.prototype].shapes) {
       const Box box = shape_bounds(shape);
       if (!box.empty())
-        refuse_if_far(farthest_coordinate(box, instance.object_to_world), file, instance.json_path,
-                      "the placed " + shape.json_path);
+        refuse(farthest_coordinate(box, instance.object_to_world), instance.json_path,
+               "the placed " + shape.json_path);
     }
   }
   for (size_t i = 0; i < scene.point_lights.size(); ++i)
-    refuse_if_far(max_component(glm::abs(scene.point_lights[i].position)), file, "lights",
-                  "point light " + std::to_string(i + 1));
+    refuse(max_component(glm::abs(scene.point_lights[i].position)), "lights",
+           "point light " + std::to_string(i + 1));
 }
 
 }  // namespace gibench

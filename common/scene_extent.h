@@ -1,4 +1,5 @@
-// Refusing scenes that Embree 3 cannot trace correctly: beyond about 1e11 from the origin
+// Refusing scenes that Embree 3 cannot trace correctly: beyond about 1e11 from the origin of the
+// render frame (common/render_frame.h: the world origin, or a far camera)
 // its single-precision traversal reports false hits (docs/testing.md, "Far geometry"). gibench
 // refuses geometry, cameras and lights farther than kMaxSceneCoordinate — a factor of ten inside
 // that limit — with a message naming the offending element, instead of rendering wrong.

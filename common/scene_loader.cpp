@@ -13,6 +13,7 @@
 #include "common/json_reader.h"
 #include "common/nearest_name.h"
 #include "common/obj_mesh.h"
+#include "common/render_frame.h"
 
 namespace gibench {
 
@@ -109,6 +110,7 @@ class SceneReader {
     if (auto v = root.optional("shapes")) read_shapes(v->as_array(), scene_.shapes, nullptr);
     if (auto v = root.optional("lights")) read_lights(*v);
     root.finish();
+    place_in_render_frame();
     return std::move(scene_);
   }
 
@@ -118,11 +120,11 @@ class SceneReader {
   void read_camera(const JsonValue& value) {
     JsonObject o = value.as_object();
     CameraDesc& cam = scene_.camera;
-    cam.position = o.get_vec3("position");
+    camera_position_ = o.get_dvec3("position");
 
     if (o.exactly_one_of({"look_at", "direction"}) == "look_at") {
       const JsonValue target = o.required("look_at");
-      const dvec3 d = dvec3(target.as_vec3()) - dvec3(cam.position);
+      const dvec3 d = target.as_dvec3() - camera_position_;
       const double length = std::sqrt(glm::dot(d, d));
       if (!(length > 0.0) || !std::isfinite(length))
         target.fail("expected a point different from camera.position");
@@ -229,6 +231,14 @@ class SceneReader {
     }
   }
 
+  // A shape as read: everything but its points, which are kept in double until the render
+  // frame is known (common/render_frame.h).
+  struct ShapeInput {
+    Shape shape;
+    std::vector<dvec3> points;  // mesh positions, or the centre of a sphere or torus
+    JsonValue triangles;        // where the triangles were given, for the zero-area check
+  };
+
   // `prototype` is null for the top-level list, where instances are allowed.
   void read_shapes(const std::vector<JsonValue>& list, std::vector<Shape>& out,
                    const std::string* prototype) {
@@ -242,14 +252,22 @@ class SceneReader {
                                   ": instances are allowed only in the top-level shapes array");
         read_instance(o);
       } else {
-        out.push_back(read_geometry(o, type));
+        ShapeInput input = read_geometry(o, type);
+        // Prototypes are in object space: their points are stored as given. Top-level
+        // shapes wait for the render frame.
+        if (prototype)
+          out.push_back(placed(std::move(input), dvec3(0.0)));
+        else
+          pending_shapes_.push_back(std::move(input));
       }
       o.finish();
     }
   }
 
-  Shape read_geometry(JsonObject& o, ShapeType type) {
+  ShapeInput read_geometry(JsonObject& o, ShapeType type) {
     Shape s;
+    std::vector<dvec3> points;
+    JsonValue triangles = o.value();
     s.json_path = o.path();
     s.material = material_index(o.required("material", "the name of a material"));
     s.emission = o.get_vec3_or("emission", vec3(0.0f), kNonNegative);
@@ -257,7 +275,7 @@ class SceneReader {
     switch (type) {
       case ShapeType::Sphere:
         s.kind = ShapeKind::Sphere;
-        s.sphere.center = o.get_vec3("center");
+        points.push_back(o.get_dvec3("center"));
         s.sphere.radius = o.get_float("radius", Range::greater_than(0.0));
         break;
       case ShapeType::Torus:
@@ -268,7 +286,10 @@ class SceneReader {
               "a torus cannot emit (emission must be black or absent): no algorithm can "
               "sample it as a light");
         s.kind = ShapeKind::Torus;
-        s.torus.center = o.get_vec3_or("center", vec3(0.0f));
+        if (auto centre = o.optional("center"))
+          points.push_back(centre->as_dvec3());
+        else
+          points.push_back(dvec3(0.0));
         s.torus.major_radius = o.get_float("major_radius", Range::greater_than(0.0));
         s.torus.minor_radius =
             o.get_float("minor_radius", Range::open(0.0, double(s.torus.major_radius)));
@@ -276,32 +297,34 @@ class SceneReader {
       case ShapeType::Quad: {
         s.kind = ShapeKind::Mesh;
         const JsonValue vertices = o.required("vertices", "an array of 4 points");
-        for (const JsonValue& p : vertices.as_array(4, 4)) s.mesh.positions.push_back(p.as_vec3());
+        for (const JsonValue& p : vertices.as_array(4, 4)) points.push_back(p.as_dvec3());
         // Both halves share the winding of (v1 - v0) × (v2 - v0).
         s.mesh.triangles = {{0u, 1u, 2u}, {0u, 2u, 3u}};
-        drop_zero_area_triangles(s.mesh, vertices);
+        triangles = vertices;
         break;
       }
       case ShapeType::Mesh:
         s.kind = ShapeKind::Mesh;
         if (o.exactly_one_of({"file", "positions"}) == "file") {
           s.mesh = read_mesh_file(o.required("file"));
-          drop_zero_area_triangles(s.mesh, o.required("file"));
+          // OBJ files hold single precision: their points are exact in double.
+          points.assign(s.mesh.positions.begin(), s.mesh.positions.end());
+          triangles = o.required("file");
         } else {
-          read_inline_mesh(o, s.mesh);
-          drop_zero_area_triangles(s.mesh, o.required("triangles"));
+          read_inline_mesh(o, s.mesh, points);
+          triangles = o.required("triangles");
         }
         break;
       case ShapeType::Instance:
         break;  // handled by the caller
     }
-    return s;
+    return {std::move(s), std::move(points), triangles};
   }
 
-  void read_inline_mesh(JsonObject& o, TriangleMesh& mesh) {
+  void read_inline_mesh(JsonObject& o, TriangleMesh& mesh, std::vector<dvec3>& points) {
     for (const JsonValue& p : o.required("positions", "an array of points [x, y, z]").as_array(3))
-      mesh.positions.push_back(p.as_vec3());
-    const size_t n = mesh.positions.size();
+      points.push_back(p.as_dvec3());
+    const size_t n = points.size();
     const Range index_range = Range::closed(0.0, static_cast<double>(n - 1));
     for (const JsonValue& t :
          o.required("triangles", "an array of index triples [i, j, k]").as_array(1)) {
@@ -378,10 +401,87 @@ class SceneReader {
                       : "; defined prototypes: " + join_quoted(prototype_names_)));
     inst.prototype = static_cast<uint32_t>(it - prototype_names_.begin());
 
-    if (auto transform = o.optional("transform")) {
-      const glm::dmat4 m = read_transform(*transform);
+    glm::dmat4 object_to_world(1.0);
+    std::optional<JsonValue> transform = o.optional("transform");
+    if (transform) object_to_world = read_transform(*transform);
+    scene_.instances.push_back(std::move(inst));
+    pending_instances_.push_back({object_to_world, transform});
+  }
+
+  // Stores `input` with its points relative to `origin`, and drops the triangles that have no
+  // area in the coordinates actually stored.
+  Shape placed(ShapeInput input, const dvec3& origin) {
+    Shape& s = input.shape;
+    if (s.kind == ShapeKind::Sphere) {
+      s.sphere.center = vec3(input.points[0] - origin);
+    } else if (s.kind == ShapeKind::Torus) {
+      s.torus.center = vec3(input.points[0] - origin);
+    } else {
+      s.mesh.positions.resize(input.points.size());
+      for (size_t i = 0; i < input.points.size(); ++i)
+        s.mesh.positions[i] = vec3(input.points[i] - origin);
+      drop_zero_area_triangles(s.mesh, input.triangles);
+    }
+    return std::move(s);
+  }
+
+  // The world bounds of everything placed in the scene (not the camera), in double.
+  WorldBounds world_bounds() const {
+    WorldBounds bounds;
+    for (const ShapeInput& input : pending_shapes_) {
+      const Shape& s = input.shape;
+      if (s.kind == ShapeKind::Sphere)
+        bounds.add(input.points[0], s.sphere.radius);
+      else if (s.kind == ShapeKind::Torus)
+        bounds.add(input.points[0], double(s.torus.major_radius) + s.torus.minor_radius);
+      else
+        for (const dvec3& p : input.points) bounds.add(p);
+    }
+    for (size_t i = 0; i < scene_.instances.size(); ++i) {
+      const glm::dmat4& m = pending_instances_[i].object_to_world;
+      for (const Shape& s : scene_.prototypes[scene_.instances[i].prototype].shapes) {
+        std::vector<dvec3> corners;
+        if (s.kind == ShapeKind::Mesh) {
+          corners.assign(s.mesh.positions.begin(), s.mesh.positions.end());
+        } else {
+          const dvec3 c =
+              s.kind == ShapeKind::Sphere ? dvec3(s.sphere.center) : dvec3(s.torus.center);
+          const double r = s.kind == ShapeKind::Sphere
+                               ? double(s.sphere.radius)
+                               : double(s.torus.major_radius) + s.torus.minor_radius;
+          for (int k = 0; k < 8; ++k)
+            corners.push_back(c + r * dvec3(k & 1 ? 1 : -1, k & 2 ? 1 : -1, k & 4 ? 1 : -1));
+        }
+        for (const dvec3& p : corners) bounds.add(dvec3(m * glm::dvec4(p, 1.0)));
+      }
+    }
+    for (const dvec3& p : point_light_positions_) bounds.add(p);
+    return bounds;
+  }
+
+  // Chooses the render frame (common/render_frame.h) and stores every world position
+  // relative to it, subtracted in double and rounded to float once.
+  void place_in_render_frame() {
+    const dvec3 origin = choose_render_origin(camera_position_, world_bounds());
+    scene_.world_origin = origin;
+    scene_.camera.position = vec3(camera_position_ - origin);
+    scene_.shapes.reserve(pending_shapes_.size());
+    for (ShapeInput& input : pending_shapes_)
+      scene_.shapes.push_back(placed(std::move(input), origin));
+    pending_shapes_.clear();
+    const glm::dmat4 to_frame = glm::translate(glm::dmat4(1.0), -origin);
+    for (size_t i = 0; i < scene_.instances.size(); ++i)
+      place_instance(scene_.instances[i], to_frame * pending_instances_[i].object_to_world,
+                     pending_instances_[i].transform);
+    for (size_t i = 0; i < point_light_positions_.size(); ++i)
+      scene_.point_lights[i].position = vec3(point_light_positions_[i] - origin);
+  }
+
+  void place_instance(Instance& inst, const glm::dmat4& object_to_frame,
+                      const std::optional<JsonValue>& transform) {
+    inst.object_to_world = mat4(object_to_frame);
+    if (transform) {
       // Stored in float: check the matrix that will actually be used.
-      inst.object_to_world = mat4(m);
       const glm::dmat4 used(inst.object_to_world);
       const double det = glm::determinant(glm::dmat3(used));
       if (!std::isnormal(det) || !all_finite(glm::inverse(used)))
@@ -392,13 +492,13 @@ class SceneReader {
       if (!is_conformal(used)) {
         for (const Shape& s : scene_.prototypes[inst.prototype].shapes)
           if (s.kind == ShapeKind::Sphere && s.is_emissive())
-            transform->fail("expected a uniform scale: prototype " + single_quoted(name) +
+            transform->fail("expected a uniform scale: prototype " +
+                            single_quoted(scene_.prototypes[inst.prototype].name) +
                             " has an emissive sphere (" + s.json_path +
                             ") and a non-uniform scale or shear makes it an ellipsoid, "
                             "which cannot be sampled as a spherical light");
       }
     }
-    scene_.instances.push_back(std::move(inst));
   }
 
   // Ops apply to object points in the order listed: [scale, translate] scales first.
@@ -409,7 +509,7 @@ class SceneReader {
       const std::string kind = op.exactly_one_of({"translate", "scale", "rotate", "matrix"});
       glm::dmat4 step(1.0);
       if (kind == "translate") {
-        step = glm::translate(glm::dmat4(1.0), dvec3(op.get_vec3("translate")));
+        step = glm::translate(glm::dmat4(1.0), op.get_dvec3("translate"));
       } else if (kind == "scale") {
         const JsonValue s = op.required("scale");
         if (!s.json().is_number() && !s.json().is_array())
@@ -449,7 +549,7 @@ class SceneReader {
       switch (o.get_enum("type", kLightTypes)) {
         case LightType::Point: {
           PointLight l;
-          l.position = o.get_vec3("position");
+          point_light_positions_.push_back(o.get_dvec3("position"));
           l.intensity = o.get_vec3("intensity", kNonNegative);
           scene_.point_lights.push_back(l);
           break;
@@ -471,6 +571,16 @@ class SceneReader {
   Scene scene_;
   std::vector<std::string> material_names_;   // index = Scene::materials index
   std::vector<std::string> prototype_names_;  // index = Scene::prototypes index
+
+  // World positions in double, waiting for place_in_render_frame.
+  struct InstanceInput {
+    glm::dmat4 object_to_world;
+    std::optional<JsonValue> transform;  // where it was given, for messages
+  };
+  dvec3 camera_position_{0.0};
+  std::vector<ShapeInput> pending_shapes_;
+  std::vector<InstanceInput> pending_instances_;  // index = Scene::instances index
+  std::vector<dvec3> point_light_positions_;      // index = Scene::point_lights index
 };
 
 }  // namespace

@@ -5,6 +5,7 @@
 
 #include "algorithms/registry.h"
 #include "common/accel.h"
+#include "common/json_reader.h"
 #include "common/scene_loader.h"
 #include "common/settings.h"
 #include "common/statistics.h"
@@ -190,6 +191,49 @@ Scene scaled_emitters(const Scene& scene, double factor) {
   for (DirectionalLight& light : out.directional_lights) scale(light.irradiance);
   scale(out.background);
   return out;
+}
+
+namespace {
+
+void translate_point(nlohmann::json& point, const dvec3& d) {
+  for (int i = 0; i < 3; ++i)
+    point[static_cast<size_t>(i)] = point[static_cast<size_t>(i)].get<double>() + d[i];
+}
+
+}  // namespace
+
+Scene translated_stress_scene(const StressContext& context, const std::string& file_name,
+                              const dvec3& translation, bool camera_too) {
+  const std::filesystem::path file = context.scenes_folder / "stress" / file_name;
+  nlohmann::json scene = load_json_file(file);
+  if (camera_too) {
+    nlohmann::json& camera = scene.at("camera");
+    translate_point(camera.at("position"), translation);
+    if (camera.contains("look_at")) translate_point(camera.at("look_at"), translation);
+  }
+  for (nlohmann::json& shape : scene.at("shapes")) {
+    const std::string type = shape.at("type").get<std::string>();
+    if (type == "quad") {
+      for (nlohmann::json& p : shape.at("vertices")) translate_point(p, translation);
+    } else if (type == "mesh" && shape.contains("positions")) {
+      for (nlohmann::json& p : shape.at("positions")) translate_point(p, translation);
+    } else if (type == "sphere" || type == "torus") {
+      if (!shape.contains("center")) shape["center"] = {0.0, 0.0, 0.0};
+      translate_point(shape.at("center"), translation);
+    } else if (type == "instance") {
+      // Transform ops apply in the order listed: the translation goes last.
+      shape["transform"].push_back({{"translate", {translation.x, translation.y, translation.z}}});
+    } else {
+      throw std::runtime_error(file.string() + ": cannot translate a shape of type " + type +
+                               " in its file (an OBJ mesh outside an instance)");
+    }
+  }
+  if (scene.contains("lights"))
+    for (nlohmann::json& light : scene.at("lights"))
+      if (light.at("type") == "point") translate_point(light.at("position"), translation);
+  // nlohmann writes doubles with 17 significant digits: the text parses back to the same
+  // doubles, so the loader sees exactly the translated coordinates.
+  return parse_scene(scene.dump(), file);
 }
 
 Scene load_stress_scene(const StressContext& context, const std::string& file_name) {

@@ -76,6 +76,11 @@ Scene transformed_scene(const Scene& scene, double scale, const dvec3& translati
 // Every emitter (emissive shapes, point and directional lights, background) times `factor`.
 Scene scaled_emitters(const Scene& scene, double factor);
 
+// A scene of scenes/stress/ with every position in its file moved by `translation` (the
+// camera only when `camera_too`), then loaded as a file written there would be: the loader's
+// double-precision render frame is part of what is tested.
+Scene translated_stress_scene(const StressContext& context, const std::string& file_name,
+                              const dvec3& translation, bool camera_too = true);
 // A scene of scenes/stress/ (InputError when it is missing or malformed).
 Scene load_stress_scene(const StressContext& context, const std::string& file_name);
 

@@ -1,6 +1,6 @@
 // Stress cases on units (docs/testing.md, "Scale sweep and translation" and
 // "Linearity under emitter scaling"): the same scene at every
-// scale from 1e-4 to 1e7 and 1e6 from the origin must render like scale 1, and emitters
+// scale from 1e-4 to 1e7 and up to 1e8 from the origin must render like scale 1, and emitters
 // scaled by 1e8 or 1e-8 must scale the image exactly.
 //
 // Scaled and unscaled images are rendered with the same seed: the camera samples in pixel
@@ -47,9 +47,9 @@ StressOutcome z_outcome(double worst_fraction, const std::string& worst_label,
   return out;
 }
 
-// The mutation (a wrong scale): everything is transformed except the camera.
-Scene variant_of(const Scene& base, double scale, const dvec3& translation, bool mutate) {
-  Scene variant = transformed_scene(base, scale, translation);
+// The mutation (a wrong scale): everything is scaled except the camera.
+Scene scaled_variant(const Scene& base, double scale, bool mutate) {
+  Scene variant = transformed_scene(base, scale, dvec3(0.0));
   if (mutate) variant.camera = base.camera;
   return variant;
 }
@@ -62,25 +62,27 @@ StressOutcome run_scale_sweep(const StressContext& context, const std::string& a
   for (int k = -4; k <= 7; ++k) {
     if (k == 0) continue;
     const double scale = std::pow(10.0, k);
-    parts.push_back(compare_variant(context, algorithm,
-                                    variant_of(base, scale, dvec3(0.0), context.mutate),
+    parts.push_back(compare_variant(context, algorithm, scaled_variant(base, scale, context.mutate),
                                     fmt::format("x1e{}", k), worst, worst_label));
   }
   return z_outcome(worst, worst_label, std::move(parts));
 }
 
 StressOutcome run_translation(const StressContext& context, const std::string& algorithm) {
-  const Scene base = load_stress_scene(context, "scale-base.json");
   double worst = 1.0;
   std::string worst_label = "none";
   nlohmann::json parts = nlohmann::json::array();
-  // Along a diagonal, so every coordinate is that far away; d + any multiple of 1/16 in the
-  // scene's range is exact in float for d ≤ 1e6 (spacing 1/16 there), so the translated
-  // scene is the same scene. 1e4 and 1e5 show where the image starts to change.
-  for (const double d : {1e4, 1e5, 1e6})
-    parts.push_back(compare_variant(context, algorithm,
-                                    variant_of(base, 1.0, dvec3(d), context.mutate),
-                                    fmt::format("+{:g}", d), worst, worst_label));
+  // Along a diagonal, so every coordinate is that far away. Every coordinate of the base
+  // scene is a multiple of 1/16, so d + it is exact in double up to 2^53/16 ≈ 5.6e14: the
+  // file describes the same scene at every d. In float, 1e6 is the last such distance
+  // (spacing 1/16); the loader's render frame (common/render_frame.h) must keep 1e7 and 1e8
+  // rendering like the original.
+  for (const double d : {1e4, 1e5, 1e6, 1e7, 1e8}) {
+    const Scene variant =
+        translated_stress_scene(context, "scale-base.json", dvec3(d), !context.mutate);
+    parts.push_back(
+        compare_variant(context, algorithm, variant, fmt::format("+{:g}", d), worst, worst_label));
+  }
   return z_outcome(worst, worst_label, std::move(parts));
 }
 
@@ -125,10 +127,10 @@ void add_scale_cases(std::vector<StressCase>& cases) {
                    base_scene,
                    {},
                    run_scale_sweep});
-  cases.push_back({"translate-1e6",
+  cases.push_back({"translate-1e8",
                    "scale",
-                   "scene and camera translated by 1e4, 1e5 and 1e6 on every axis: image matches "
-                   "(Z-test)",
+                   "scene file translated by 1e4 ... 1e8 on every axis, camera included: image "
+                   "matches (Z-test)",
                    base_scene,
                    {},
                    run_translation});

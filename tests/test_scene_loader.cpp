@@ -9,6 +9,7 @@
 #include <fstream>
 #include <string>
 
+#include "common/content_hash.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
 #include "common/obj_mesh.h"
@@ -1043,6 +1044,88 @@ TEST(JsonReader, ParseJsonTextIsStandalone) {
 }  // namespace gibench
 
 // ---------------------------------------------------------------------------------------
+// The render frame (common/render_frame.h): positions relative to a far camera, in double.
+
+namespace gibench {
+namespace {
+
+TEST(SceneRenderFrame, SceneNearTheOriginKeepsTheFloatsOfItsFile) {
+  json j = base_scene();
+  j["camera"]["position"] = {0.1, 1, -3.5};
+  j["shapes"][0]["center"] = {0.3, 0.7, 5.1};
+  const Scene scene = parse(j);
+  EXPECT_EQ(scene.world_origin, dvec3(0.0));
+  EXPECT_EQ(scene.camera.position, vec3(0.1f, 1.0f, -3.5f));
+  EXPECT_EQ(scene.shapes[0].sphere.center, vec3(0.3f, 0.7f, 5.1f));
+}
+
+// The same scene as `base` (camera, a quad, a sphere, a point light and an instance), moved
+// by `d` along every axis in its file.
+json scene_moved_by(double d) {
+  json j = base_scene();
+  j["camera"] = {{"position", {d + 0.1, d + 1, d - 3.5}},
+                 {"look_at", {d, d, d}},
+                 {"fov_y", 40},
+                 {"resolution", {8, 8}}};
+  j["shapes"] = json::array(
+      {sphere_shape({d + 0.3, d + 0.7, d + 5.1}, 0.25),
+       {{"type", "quad"},
+        {"material", "white"},
+        {"vertices", {{d - 2, d, d - 2}, {d - 2, d, d + 2}, {d + 2, d, d + 2}, {d + 2, d, d - 2}}}},
+       {{"type", "instance"},
+        {"prototype", "ball"},
+        {"transform", json::array({{{"scale", 0.5}}, {{"translate", {d + 1, d, d}}}})}}});
+  j["prototypes"] = {{"ball", {{"shapes", json::array({sphere_shape({0, 0, 0}, 1.0)})}}}};
+  j["lights"] = json::array(
+      {{{"type", "point"}, {"position", {d + 1.25, d + 1.5, d - 1}}, {"intensity", {1, 1, 1}}}});
+  return j;
+}
+
+TEST(SceneRenderFrame, FarSceneIsStoredRelativeToTheCameraInDouble) {
+  const double d = 1e8;  // float spacing 8 here: in world floats the scene would collapse
+  const Scene scene = parse(scene_moved_by(d));
+  const dvec3 camera(d + 0.1, d + 1, d - 3.5);
+  EXPECT_EQ(scene.world_origin, camera);
+  EXPECT_EQ(scene.camera.position, vec3(0.0f));
+  // Each position is world − camera, subtracted in double and rounded once.
+  const auto relative = [&](double x, double y, double z) {
+    return vec3(dvec3(d + x, d + y, d + z) - camera);
+  };
+  EXPECT_EQ(scene.shapes[0].sphere.center, relative(0.3, 0.7, 5.1));
+  EXPECT_EQ(scene.shapes[1].mesh.positions[0], relative(-2, 0, -2));
+  EXPECT_EQ(scene.shapes[1].mesh.positions[2], relative(2, 0, 2));
+  EXPECT_EQ(scene.shapes[1].mesh.triangles.size(), 2u);
+  EXPECT_EQ(scene.point_lights[0].position, relative(1.25, 1.5, -1));
+  const vec4 instance_centre = scene.instances[0].object_to_world * vec4(0, 0, 0, 1);
+  EXPECT_NEAR(glm::distance(vec3(instance_centre), relative(1, 0, 0)), 0.0f, 1e-6f);
+  // The same scene moved 1e4 farther renders in the same coordinates; its content hash
+  // differs only through the recorded origin.
+  const Scene farther = parse(scene_moved_by(d + 1e4));
+  EXPECT_EQ(farther.shapes[1].mesh.positions[0], scene.shapes[1].mesh.positions[0]);
+  EXPECT_EQ(farther.world_origin - scene.world_origin, dvec3(1e4));
+  EXPECT_NE(scene_content_hash(farther), scene_content_hash(scene));
+}
+
+TEST(SceneRenderFrame, CameraFarFromASceneAtTheOrigin) {
+  json j = base_scene();
+  j["camera"] = {
+      {"position", {1e6, 0, 0}}, {"look_at", {0, 0, 0}}, {"fov_y", 1}, {"resolution", {8, 8}}};
+  j["shapes"][0] = sphere_shape({0, 0, 0}, 1.0);
+  const Scene scene = parse(j);
+  EXPECT_EQ(scene.world_origin, dvec3(1e6, 0, 0));
+  EXPECT_EQ(scene.shapes[0].sphere.center, vec3(-1e6f, 0, 0));
+  // 16 × the scene's size is the threshold: a camera at 32 from a sphere of diameter 2 stays
+  // in world coordinates, one at 33 does not.
+  j["camera"]["position"] = {32, 0, 0};
+  EXPECT_EQ(parse(j).world_origin, dvec3(0.0));
+  j["camera"]["position"] = {33, 0, 0};
+  EXPECT_EQ(parse(j).world_origin, dvec3(33, 0, 0));
+}
+
+}  // namespace
+}  // namespace gibench
+
+// ---------------------------------------------------------------------------------------
 // Scene extent: Embree 3 reports false hits from about 1e11 from the origin.
 
 namespace gibench {
@@ -1069,13 +1152,26 @@ TEST(SceneExtent, FarInstanceIsRefusedNamingTheInstance) {
 }
 
 TEST(SceneExtent, FarCameraAndLightsAreRefused) {
+  // The scene renders relative to a camera this far away (common/render_frame.h): what is
+  // too far is then the sphere, 5e10 from the camera.
   json far_camera = base_scene();
   far_camera["camera"]["position"] = {0, -5e10, 0};
-  EXPECT_EQ(error_of(far_camera).where(), "camera.position");
+  const InputError e = error_of(far_camera);
+  EXPECT_EQ(e.where(), "shapes[0]");
+  EXPECT_CONTAINS(e.detail(), "from the camera");
   json far_light = base_scene();
   far_light["lights"] =
       json::array({{{"type", "point"}, {"position", {1e11, 0, 0}}, {"intensity", {1, 1, 1}}}});
   EXPECT_EQ(error_of(far_light).where(), "lights");
+}
+
+TEST(SceneExtent, FarFromTheOriginButNearTheCameraLoads) {
+  json j = base_scene();
+  j["camera"]["position"] = {3e12, 0, 0};
+  j["shapes"][0] = sphere_shape({3e12, 0, 5}, 1.0);
+  const Scene scene = parse(j);
+  EXPECT_EQ(scene.world_origin, dvec3(3e12, 0, 0));
+  EXPECT_EQ(scene.shapes[0].sphere.center, vec3(0, 0, 5));
 }
 
 TEST(SceneExtent, LargeButSafeScenesLoad) {
