@@ -3,6 +3,7 @@ add_library(gibench_algorithms STATIC
   registry.cpp
   path/diffuse_vertices_x4.cpp
   path/path_tracer.cpp
+  radiosity/coincident_surfaces.cpp
   radiosity/form_factors.cpp
   radiosity/hierarchical_solver.cpp
   radiosity/patch_hierarchy.cpp

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "algorithms/radiosity/form_factors.h"
+#include "algorithms/radiosity/patch_locator.h"
 #include "algorithms/radiosity/progressive_solver.h"
 #include "algorithms/radiosity/radiosity.h"
 #include "common/camera.h"
@@ -314,6 +315,74 @@ TEST(RadiosityMesh, InstancesAreMeshedInWorldSpace) {
   // An ellipsoid (a sphere under non-uniform scale) is refused, not approximated.
   scene.instances[1].object_to_world = glm::scale(mat4(1.0f), vec3(1.0f, 2.0f, 1.0f));
   EXPECT_THROW(PatchHierarchy(scene, 64), std::runtime_error);
+}
+
+TEST(RadiosityMesh, CoincidentCopiesAreMeshedOnce) {
+  // The room's first face given three more times, exactly coincident: the same quad,
+  // reversed winding, and split along the other diagonal (coincident_surfaces.h).
+  const Scene room = closed_room();
+  const PatchHierarchy once(room, 300);
+  EXPECT_EQ(once.coincident_surfaces(), 0u);  // a quad's halves only touch
+  Scene copies = room;
+  const auto& p = room.shapes[0].mesh.positions;
+  copies.shapes.push_back(room.shapes[0]);
+  copies.shapes.push_back(make_quad(p[3], p[2], p[1], p[0], 0));
+  copies.shapes.push_back(make_quad(p[1], p[2], p[3], p[0], 0));
+  const PatchHierarchy thrice(copies, 300);
+  EXPECT_EQ(thrice.coincident_surfaces(), 8u);
+  EXPECT_EQ(thrice.unmeshed_surfaces(), 6u);
+  // The same mesh as the room alone: same patches, same numbering (and random streams).
+  ASSERT_EQ(thrice.patch_count(), once.patch_count());
+  EXPECT_EQ(thrice.elements().size(), once.elements().size());
+  // A hit on any copy lands in the original's patch.
+  const PatchLocator locator(thrice);
+  const uint32_t room_primitives = 2 * static_cast<uint32_t>(room.shapes.size());
+  size_t wrong = 0, tried = 0;
+  for (size_t patch = 0; patch < thrice.patch_count(); ++patch) {
+    const auto& e = thrice.patch(patch);
+    if (e.surface > 1) continue;  // the first face's two triangles
+    Sampler sampler(5, patch, 0);
+    const ElementPoint x = thrice.sample_point(e, sampler.next_2d());
+    for (uint32_t primitive = room_primitives; primitive < room_primitives + 6; ++primitive) {
+      // Only where a ray can hit that copy: inside its triangle.
+      const Shape& copy = copies.shapes[room.shapes.size() + (primitive - room_primitives) / 2];
+      const glm::uvec3 t = copy.mesh.triangles[(primitive - room_primitives) % 2];
+      const vec3 c[3] = {copy.mesh.positions[t.x], copy.mesh.positions[t.y],
+                         copy.mesh.positions[t.z]};
+      const vec3 face = glm::cross(c[1] - c[0], c[2] - c[0]);
+      bool inside = true;
+      for (int k = 0; k < 3; ++k)
+        inside =
+            inside && glm::dot(glm::cross(c[(k + 1) % 3] - c[k], x.position - c[k]), face) > 0.0f;
+      if (!inside) continue;
+      SurfaceHit hit;
+      hit.position = x.position;
+      hit.primitive = primitive;
+      ++tried;
+      if (locator.locate(hit, -x.normal).patch != static_cast<int32_t>(patch)) ++wrong;
+    }
+  }
+  EXPECT_GT(tried, 60u);
+  EXPECT_LE(wrong, tried / 100);
+  // Mutation: a parallel copy 1e-3 off the face is another surface, meshed on its own.
+  Scene offset = room;
+  Shape lifted = room.shapes[0];
+  const vec3 n = glm::normalize(glm::cross(p[1] - p[0], p[2] - p[0]));
+  for (vec3& q : lifted.mesh.positions) q += 1e-3f * n;
+  offset.shapes.push_back(lifted);
+  const PatchHierarchy apart(offset, 300);
+  EXPECT_EQ(apart.coincident_surfaces(), 0u);
+  EXPECT_GT(apart.patch_count(), once.patch_count());
+  // A copy shifted by half the face along one edge overlaps half of it: coincident, but it
+  // owns the other half and is meshed.
+  Scene half = room;
+  Shape shifted = room.shapes[0];
+  const vec3 along = 0.5f * (p[1] - p[0]);
+  for (vec3& q : shifted.mesh.positions) q += along;
+  half.shapes.push_back(shifted);
+  const PatchHierarchy overlapping(half, 300);
+  EXPECT_GT(overlapping.coincident_surfaces(), 0u);
+  EXPECT_EQ(overlapping.unmeshed_surfaces(), 0u);
 }
 
 TEST(RadiosityFormFactor, ClosureInAClosedRoom) {

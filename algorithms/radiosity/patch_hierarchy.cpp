@@ -1,10 +1,12 @@
 #include "algorithms/radiosity/patch_hierarchy.h"
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <stdexcept>
 #include <unordered_map>
 
+#include "algorithms/radiosity/coincident_surfaces.h"
 #include "common/ray_spawn.h"
 #include "common/sampling.h"
 
@@ -77,16 +79,44 @@ PatchHierarchy::PatchHierarchy(const Scene& scene, uint64_t target_patches) {
     for (const Shape& shape : scene.prototypes.at(instance.prototype).shapes)
       add_shape(shape, instance.object_to_world, mirrored);
   }
+  // A coincident copy that owns none of its area is not meshed, and the patches are sized
+  // for the area that is meshed (coincident_surfaces.h): a floor given three times is
+  // meshed exactly like the floor given once.
+  coincident_ = find_coincident_triangles(surfaces_);
+  unmeshed_.assign(surfaces_.size(), 0);
   double one_side_area = 0.0;
-  for (const Surface& s : surfaces_)
-    one_side_area += s.kind == Surface::Kind::Triangle
-                         ? static_cast<double>(triangle_area(s.corner[0], s.corner[1], s.corner[2]))
-                         : 4.0 * static_cast<double>(kPi * s.radius * s.radius);
+  for (uint32_t i = 0; i < surfaces_.size(); ++i) {
+    const Surface& s = surfaces_[i];
+    if (s.kind == Surface::Kind::Sphere) {
+      one_side_area += 4.0 * static_cast<double>(kPi * s.radius * s.radius);
+      continue;
+    }
+    const double own = own_area_fraction(surfaces_, coincident_[i], i);
+    unmeshed_[i] = own == 0.0 ? 1 : 0;
+    one_side_area +=
+        static_cast<double>(triangle_area(s.corner[0], s.corner[1], s.corner[2])) * own;
+  }
   const float target_area = static_cast<float>(
       one_side_area / static_cast<double>(std::max<uint64_t>(target_patches, 1)));
   for (uint32_t s = 0; s < surfaces_.size(); ++s) build_roots(s, target_area);
   for (uint32_t root : all_roots()) collect_patches(root);
   weld_vertices();
+}
+
+uint32_t PatchHierarchy::canonical_surface(uint32_t surface, const vec3& position) const {
+  return coincident_[surface].empty()
+             ? surface
+             : radiosity::canonical_surface(surfaces_, coincident_[surface], surface, position,
+                                            &unmeshed_);
+}
+
+size_t PatchHierarchy::coincident_surfaces() const {
+  return static_cast<size_t>(std::count_if(coincident_.begin(), coincident_.end(),
+                                           [](const auto& list) { return !list.empty(); }));
+}
+
+size_t PatchHierarchy::unmeshed_surfaces() const {
+  return static_cast<size_t>(std::count(unmeshed_.begin(), unmeshed_.end(), uint8_t{1}));
 }
 
 void PatchHierarchy::add_triangle(const vec3& p0, const vec3& p1, const vec3& p2,
@@ -117,6 +147,10 @@ void PatchHierarchy::add_sphere(const vec3& center, float radius, const Material
 
 void PatchHierarchy::build_roots(uint32_t surface, float target_patch_area) {
   const Surface& s = surfaces_[surface];
+  if (unmeshed_[surface]) {
+    roots_.resize(roots_.size() + 2);  // no elements on either side
+    return;
+  }
   for (int side = 0; side < 2; ++side) {
     std::vector<uint32_t> side_roots;
     if (s.kind == Surface::Kind::Triangle) {

@@ -64,7 +64,8 @@ class PatchHierarchy {
   const std::vector<Surface>& surfaces() const { return surfaces_; }
   const std::vector<Element>& elements() const { return elements_; }
   const Element& element(size_t i) const { return elements_[i]; }
-  // Roots of (surface, side): one for a triangle, eight for a sphere.
+  // Roots of (surface, side): one for a triangle, eight for a sphere, none for an unmeshed
+  // coincident copy.
   const std::vector<uint32_t>& roots(uint32_t surface, int side) const {
     return roots_[2 * surface + static_cast<uint32_t>(side)];
   }
@@ -74,6 +75,15 @@ class PatchHierarchy {
   int32_t surface_of_primitive(uint32_t primitive) const {
     return primitive < primitive_surface_.size() ? primitive_surface_[primitive] : -1;
   }
+
+  // The surface that owns `position` on `surface`: the lowest-numbered coincident copy that
+  // contains it (coincident_surfaces.h), `surface` itself for almost every surface.
+  uint32_t canonical_surface(uint32_t surface, const vec3& position) const;
+  // Surfaces with at least one coincident copy, and those of them left unmeshed.
+  size_t coincident_surfaces() const;
+  size_t unmeshed_surfaces() const;
+  // A coincident copy that owns none of its area: no elements, no patches.
+  bool is_meshed(uint32_t surface) const { return !unmeshed_[surface]; }
 
   size_t patch_count() const { return patch_elements_.size(); }
   uint32_t patch_element(size_t patch) const { return patch_elements_[patch]; }
@@ -106,7 +116,9 @@ class PatchHierarchy {
   void weld_vertices();
 
   std::vector<Surface> surfaces_;
-  std::vector<int32_t> primitive_surface_;  // see surface_of_primitive
+  std::vector<int32_t> primitive_surface_;         // see surface_of_primitive
+  std::vector<std::vector<uint32_t>> coincident_;  // per surface, see coincident_surfaces.h
+  std::vector<uint8_t> unmeshed_;                  // per surface
   std::vector<Element> elements_;
   std::vector<std::vector<uint32_t>> roots_;
   std::vector<uint32_t> patch_elements_;

@@ -102,6 +102,7 @@ PatchLocator::PatchLocator(const PatchHierarchy& hierarchy) : hierarchy_(hierarc
       cursor.assign(cell_start_.begin(), cell_start_.end() - 1);
     }
     for (uint32_t s = 0; s < boxes.size(); ++s) {
+      if (!hierarchy.is_meshed(s)) continue;  // its points belong to a meshed copy
       glm::ivec3 lo, hi;
       cell_range(boxes[s], lo, hi);
       for (int z = lo.z; z <= hi.z; ++z)
@@ -127,6 +128,8 @@ PatchHit PatchLocator::locate(const vec3& position, const vec3& incoming) const 
                     static_cast<size_t>(cell.y)) *
                        static_cast<size_t>(resolution_.x) +
                    static_cast<size_t>(cell.x);
+  // Ties go to the lowest-numbered surface (strict <): of coincident copies, the one
+  // canonical_surface chooses.
   const auto& surfaces = hierarchy_.surfaces();
   int64_t best = -1;
   float best_distance = kInfinity;
@@ -156,13 +159,16 @@ PatchHit PatchLocator::locate(const vec3& position, const vec3& incoming) const 
 PatchHit PatchLocator::locate(const SurfaceHit& hit, const vec3& incoming) const {
   // One point query against the surface the ray hit: the barycentrics of the point (a
   // sphere needs none), in the surface's own corner order, which a mirrored instance swaps.
-  const int32_t surface = hierarchy_.surface_of_primitive(hit.primitive);
-  if (surface < 0) return PatchHit{};
-  const Surface& s = hierarchy_.surfaces()[static_cast<size_t>(surface)];
+  const int32_t primitive_surface = hierarchy_.surface_of_primitive(hit.primitive);
+  if (primitive_surface < 0) return PatchHit{};
+  // Of coincident copies, the one that owns the point receives and shows the light.
+  const uint32_t surface =
+      hierarchy_.canonical_surface(static_cast<uint32_t>(primitive_surface), hit.position);
+  const Surface& s = hierarchy_.surfaces()[surface];
   vec3 barycentrics(0.0f);
   if (s.kind == Surface::Kind::Triangle)
     barycentrics = query_triangle(hit.position, s.corner[0], s.corner[1], s.corner[2]).barycentrics;
-  return descend(static_cast<uint32_t>(surface), hit.position, incoming, barycentrics);
+  return descend(surface, hit.position, incoming, barycentrics);
 }
 
 PatchHit PatchLocator::descend(uint32_t surface_index, const vec3& position, const vec3& incoming,

@@ -278,6 +278,8 @@ nlohmann::json Radiosity::stats() const {
   out["passes"] = passes_done_;
   out["samples_per_pixel"] = passes_done_;
   out["surfaces"] = h.surfaces().size();
+  out["coincident_surfaces"] = h.coincident_surfaces();
+  out["unmeshed_coincident_surfaces"] = h.unmeshed_surfaces();
   out["elements"] = h.elements().size();
   out["patches"] = h.patch_count();
   out["patch_area"] = {{"total", h.total_area()},
