@@ -9,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "common/counted.h"
 #include "common/input_error.h"
 #include "common/nearest_name.h"
 
@@ -40,10 +41,6 @@ std::string join_quoted(const std::vector<std::string>& names) {
     out += single_quoted(n);
   }
   return out;
-}
-
-std::string plural(size_t n, std::string_view word) {
-  return fmt::format("{} {}{}", n, word, n == 1 ? "" : "s");
 }
 
 bool is_identifier(std::string_view key) {
@@ -256,7 +253,7 @@ std::string describe_json_value(const json& value) {
       return "a string " + s;
     }
     case json::value_t::array:
-      return value.empty() ? "an empty array" : "an array of " + plural(value.size(), "element");
+      return value.empty() ? "an empty array" : "an array of " + counted(value.size(), "element");
     case json::value_t::object:
       return "an object";
     case json::value_t::binary:
@@ -498,9 +495,9 @@ std::vector<JsonValue> JsonValue::as_array(size_t min_size, size_t max_size) con
   constexpr size_t kUnbounded = std::numeric_limits<size_t>::max();
   std::string expected = "an array";
   if (min_size == max_size) {
-    expected += " of " + plural(min_size, "element");
+    expected += " of " + counted(min_size, "element");
   } else if (max_size == kUnbounded) {
-    if (min_size > 0) expected += " of at least " + plural(min_size, "element");
+    if (min_size > 0) expected += " of at least " + counted(min_size, "element");
   } else {
     expected += fmt::format(" of {} to {} elements", min_size, max_size);
   }

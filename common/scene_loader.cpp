@@ -9,6 +9,7 @@
 #include <cfloat>
 #include <cmath>
 
+#include "common/counted.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
 #include "common/nearest_name.h"
@@ -380,9 +381,9 @@ class SceneReader {
                       "degenerate",
                       mesh.triangles.size()));
     scene_.load_report.zero_area_triangles_skipped += skipped;
-    scene_.load_report.warnings.push_back(
-        fmt::format("{}: skipped {} zero-area triangle{} of {}", where.path(), skipped,
-                    skipped == 1 ? "" : "s", mesh.triangles.size()));
+    scene_.load_report.warnings.push_back(fmt::format("{}: skipped {} of {}", where.path(),
+                                                      counted(skipped, "zero-area triangle"),
+                                                      mesh.triangles.size()));
     mesh.triangles = std::move(kept);
   }
 

@@ -9,6 +9,7 @@
 #include "algorithms/registry.h"
 #include "common/accel.h"
 #include "common/content_hash.h"
+#include "common/counted.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/metrics.h"
@@ -457,8 +458,9 @@ std::string format_check_table(const CheckReport& report) {
     for (const GateResult& g : c.gates) failed += !g.passed;
     failed += !c.error.empty();
   }
-  out += fmt::format("{}: {} cases, {} gates, {} failed, {:.1f} s\n", report.suite,
-                     report.cases.size(), gates, failed, report.seconds);
+  out += fmt::format("{}: {}, {}, {} failed, {:.1f} s\n", report.suite,
+                     counted(report.cases.size(), "case"), counted(gates, "gate"), failed,
+                     report.seconds);
   return out;
 }
 

@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "common/counted.h"
+
 namespace gibench {
 
 double mean_relative_bias(const RgbImage& test, const RgbImage& reference) {
@@ -21,7 +23,7 @@ GateResult without_baseline(const char* gate, const SeedStatistic& now, const st
   GateResult result;
   result.gate = gate;
   result.passed = false;
-  result.measured = fmt::format("{:.5g} over {} seeds", now.mean(), now.values.size());
+  result.measured = fmt::format("{:.5g} over {}", now.mean(), counted(now.values.size(), "seed"));
   result.criterion = why + "; run gibench check --update-baselines";
   result.record = {{"now", now.to_json()}, {"baseline", nullptr}, {"reason", why}};
   return result;

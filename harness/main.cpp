@@ -50,7 +50,9 @@ int main(int argc, char** argv) {
   auto* time_option = render->add_option("--time", seconds, "Render-time budget in seconds")
                           ->check(CLI::Range(1e-6, 1e7));
   spp_option->excludes(time_option);
-  render->add_option("--output", output.output, "Output EXR; PNG and JSON go beside it")
+  // Every command names its output with --out (README, "Using gibench"); --output stays
+  // an alias.
+  render->add_option("-o,--out,--output", output.output, "Output EXR; PNG and JSON go beside it")
       ->required();
   render->add_option("--resolution", resolution, "WIDTHxHEIGHT, overrides the scene's");
   render->add_option("--seed", request.seed, "Random seed")->check(CLI::NonNegativeNumber);
@@ -180,7 +182,7 @@ int main(int argc, char** argv) {
   CLI::App* report = app.add_subcommand(
       "report", "Write the HTML report of a matrix output folder (default DIR/report.html)");
   report->add_option("dir", report_folder, "Matrix output folder (holds results.json)")->required();
-  report->add_option("-o,--output", report_output, "Report file (default DIR/report.html)");
+  report->add_option("-o,--out,--output", report_output, "Report file (default DIR/report.html)");
 
   bool as_json = false;
   CLI::App* algorithms = app.add_subcommand("algorithms", "List algorithms, features, settings");

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "algorithms/registry.h"
+#include "common/counted.h"
 #include "common/input_error.h"
 #include "common/statistics.h"
 #include "common/stopwatch.h"
@@ -78,9 +79,9 @@ std::string PinVerdict::summary_line() const {
       break;
     }
   std::string line = fmt::format(
-      "{} {} ({} vs {}, {} seeds x {} passes, {:.1f} s): ", agrees() ? "agrees  " : "DISAGREES",
-      folder.filename().string(), pinned_algorithm, fresh_algorithm, seeds.size(), passes_text,
-      seconds);
+      "{} {} ({} vs {}, {} x {} {}, {:.1f} s): ", agrees() ? "agrees  " : "DISAGREES",
+      folder.filename().string(), pinned_algorithm, fresh_algorithm, counted(seeds.size(), "seed"),
+      passes_text, passes_text == "1" ? "pass" : "passes", seconds);
   line += fmt::format("pixels {} ({}), ", pixel_gate.measured,
                       pixel_test_applied ? pixel_gate.criterion : pixel_test_skipped_because);
   const bool t = mean.degrees_of_freedom > 0;
@@ -273,9 +274,10 @@ PinVerdict verify_pin(const ResolvedPin& resolved, const VerifyOptions& options)
     mean.fresh_standard_error = std::max(spread, mean.fresh_film_standard_error);
     mean.fresh_error_source =
         spread >= mean.fresh_film_standard_error
-            ? fmt::format("spread of {} seeds (film variance: {:.2g})", seed_means.size(),
-                          mean.fresh_film_standard_error)
-            : fmt::format("film variance (spread of {} seeds: {:.2g})", seed_means.size(), spread);
+            ? fmt::format("spread of {} (film variance: {:.2g})",
+                          counted(seed_means.size(), "seed"), mean.fresh_film_standard_error)
+            : fmt::format("film variance (spread of {}: {:.2g})",
+                          counted(seed_means.size(), "seed"), spread);
   }
   const double difference = mean.fresh - mean.pinned;
   mean.relative_difference = mean.pinned != 0.0 ? difference / std::fabs(mean.pinned) : difference;

@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "common/counted.h"
 #include "reports/html_escape.h"
 #include "reports/report_tables.h"
 #include "reports/table_cells.h"
@@ -111,16 +112,16 @@ std::vector<std::string> at_budget_notes(const json& entry, const json& conclusi
   if (interpolated > 0) {
     const json passes = at.value("passes", json::object());
     notes.push_back(
-        fmt::format("error interpolated at {:g} s in {} of {} seeds; {} passes at the "
+        fmt::format("error interpolated at {:g} s in {} of {}; {} passes at the "
                     "budget (mean over seeds)",
-                    json_number(conclusions, "seconds"), interpolated, seeds,
+                    json_number(conclusions, "seconds"), interpolated, counted(seeds, "seed"),
                     format_number(json_number(passes, "mean"))));
   }
   if (not_recorded > 0)
-    notes.push_back(fmt::format(
-        "budget outcome not recorded in {} of {} seeds (older results): final error, at the "
-        "run's own cost",
-        not_recorded, seeds));
+    notes.push_back(
+        fmt::format("budget outcome not recorded in {} of {} (older results): final error, at the "
+                    "run's own cost",
+                    not_recorded, counted(seeds, "seed")));
   return notes;
 }
 

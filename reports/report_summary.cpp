@@ -4,6 +4,7 @@
 
 #include <map>
 
+#include "common/counted.h"
 #include "reports/html_escape.h"
 #include "reports/report_tables.h"
 #include "reports/table_cells.h"
@@ -71,9 +72,9 @@ struct Standing {
 };
 
 std::string standing_cell(const Standing& s) {
-  std::string text = s.rank.n ? fmt::format("{:.2f} ({} scene{})", s.rank.mean(), s.rank.n,
-                                            s.rank.n == 1 ? "" : "s")
-                              : std::string(kMissingValue);
+  std::string text = s.rank.n
+                         ? fmt::format("{:.2f} ({})", s.rank.mean(), counted(s.rank.n, "scene"))
+                         : std::string(kMissingValue);
   if (s.noise_ties) text += fmt::format("; tie within reference noise in {}", s.noise_ties);
   if (s.not_ranked) text += fmt::format("; not ranked in {}", s.not_ranked);
   return number_cell(text);

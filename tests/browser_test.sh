@@ -46,6 +46,8 @@ run report "$work/m" -o "$work/elsewhere/r.html"
 check "report -o exits 0" [ "$status" -eq 0 ]
 check "report -o writes the file" [ -s "$work/elsewhere/r.html" ]
 check "report -o copies the references" [ -s "$work/elsewhere/report-files/scene1-cornell-spheres/reference.exr" ]
+run report "$work/m" --out "$work/elsewhere2/r.html"
+check "report --out writes the file" [ -s "$work/elsewhere2/r.html" ]
 
 # Bad input: exit 2 and a message naming the problem.
 run report "$work/absent"

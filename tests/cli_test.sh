@@ -49,6 +49,16 @@ run render --scene "$scenes/furnace.json" --algorithm path --time 0.2 --output "
 check "time budget exits 0" [ "$status" -eq 0 ]
 check "time budget records kind" grep -q '"time"' "$work/t/t.json"
 
+# One output spelling across commands: --out (and -o); --output is kept as an alias.
+run render --scene "$scenes/furnace.json" --algorithm path --spp 1 --resolution 4x4 --out "$work/o1/f.exr"
+check "render --out exits 0" [ "$status" -eq 0 ]
+check "render --out writes the exr" [ -s "$work/o1/f.exr" ]
+run render --scene "$scenes/furnace.json" --algorithm path --spp 1 --resolution 4x4 -o "$work/o2/f.exr"
+check "render -o exits 0" [ "$status" -eq 0 ]
+check "render -o writes the exr" [ -s "$work/o2/f.exr" ]
+"$gibench" render --help >"$work/render-help" 2>&1
+check "render --help names --out first" grep -q -- "-o,--out,--output" "$work/render-help"
+
 # --algorithm all renders every applicable algorithm.
 run render --scene "$scenes/furnace.json" --algorithm all --spp 1 --output "$work/all/f.exr"
 check "all exits 0" [ "$status" -eq 0 ]
