@@ -13,6 +13,7 @@ add_library(gibench_common STATIC
   metrics.cpp
   nearest_name.cpp
   obj_mesh.cpp
+  output_folder.cpp
   sampling.cpp
   scene.cpp
   render_frame.cpp

@@ -36,13 +36,23 @@ fs::path temporary_sibling(const fs::path& file) {
   return file.parent_path() / name;
 }
 
+// A library's message about the temporary file, told about the file the user asked for:
+// the temporary name is an implementation detail that names nothing they can find.
+std::string about_requested_file(std::string message, const fs::path& temporary,
+                                 const fs::path& file) {
+  const std::string from = temporary.string(), to = file.string();
+  for (size_t at = message.find(from); at != std::string::npos; at = message.find(from, at))
+    message.replace(at, from.size(), to), at += to.size();
+  return message;
+}
+
 void rename_into_place(const fs::path& temporary, const fs::path& file) {
   std::error_code error;
   fs::rename(temporary, file, error);
   if (error) {
     fs::remove(temporary, error);
-    throw std::runtime_error("cannot move " + temporary.string() + " to " + file.string() + ": " +
-                             error.message());
+    throw std::runtime_error("cannot write " + file.string() +
+                             " (moving the finished file into place): " + error.message());
   }
 }
 
@@ -52,14 +62,16 @@ void write_float_image(const fs::path& file, int width, int height,
   if (!file.parent_path().empty()) fs::create_directories(file.parent_path());
   const fs::path temporary = temporary_sibling(file);
   auto output = OIIO::ImageOutput::create(temporary.string());
-  if (!output) throw std::runtime_error("cannot write " + file.string() + ": " + OIIO::geterror());
+  if (!output)
+    throw std::runtime_error("cannot write " + file.string() + ": " +
+                             about_requested_file(OIIO::geterror(), temporary, file));
   OIIO::ImageSpec spec(width, height, static_cast<int>(channels.size()), file_type);
   spec.channelnames = channels;
   if (file_type == OIIO::TypeDesc::FLOAT) spec.attribute("compression", "zip");
   const bool ok = output->open(temporary.string(), spec) &&
                   output->write_image(OIIO::TypeDesc::FLOAT, data.data()) && output->close();
   if (!ok) {
-    const std::string message = output->geterror();
+    const std::string message = about_requested_file(output->geterror(), temporary, file);
     std::error_code ignored;
     fs::remove(temporary, ignored);
     throw std::runtime_error("cannot write " + file.string() + ": " + message);

@@ -3,6 +3,7 @@
 #include "algorithms/registry.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/output_folder.h"
 #include "harness/commands.h"
 
 namespace gibench {
@@ -43,7 +44,9 @@ int render_one(const RenderRequest& request, const RenderOutputOptions& options)
 
 int render_command(const RenderRequest& request, const RenderOutputOptions& options) {
   if (options.output.extension() != ".exr")
-    throw InputError("--output", options.output.string(), "expected a file name ending in .exr");
+    throw InputError("--out", options.output.string(), "expected a file name ending in .exr");
+  // Before the render: a result must not be lost to an output that cannot be written.
+  require_writable_folder("--out", options.output.parent_path());
   if (request.algorithm != "all") return render_one(request, options);
 
   // Every algorithm that can model the scene; the rest are named with what they lack.

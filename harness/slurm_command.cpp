@@ -9,6 +9,7 @@
 
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/output_folder.h"
 #include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/slurm_manifest.h"
@@ -20,23 +21,6 @@ namespace gibench {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Creates `folder` if needed and proves it takes a file: a read-only or misspelt shared
-// folder is better refused here than by every task on the cluster.
-void require_writable_folder(const std::string& option, const fs::path& folder) {
-  std::error_code error;
-  fs::create_directories(folder, error);
-  if (error)
-    throw InputError(option, folder.string(), "cannot create the folder: " + error.message());
-  const fs::path probe = folder / fmt::format(".gibench-write-test-{}", getpid());
-  bool writable = false;
-  {
-    std::ofstream out(probe);
-    writable = static_cast<bool>(out << "x");
-  }
-  fs::remove(probe, error);
-  if (!writable) throw InputError(option, folder.string(), "cannot write into the folder");
-}
 
 // Job names show in squeue; keep them to letters, digits, '-', '_' and '.'.
 std::string job_name_for(const std::string& matrix_name) {

@@ -8,6 +8,7 @@
 
 #include "common/image_io.h"
 #include "common/input_error.h"
+#include "common/output_folder.h"
 #include "common/stopwatch.h"
 #include "harness/commands.h"
 #include "harness/render_job.h"
@@ -19,15 +20,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
-
-void prepare_output_folder(const fs::path& out) {
-  std::error_code error;
-  if (fs::exists(out, error) && !fs::is_directory(out, error))
-    throw InputError("--out", out.string(), "exists and is not a folder");
-  fs::create_directories(out, error);
-  if (error)
-    throw InputError("--out", out.string(), "cannot create the folder: " + error.message());
-}
 
 json row_json(const StressRow& row) {
   const StressOutcome& o = row.outcome;
@@ -50,7 +42,7 @@ json row_json(const StressRow& row) {
 int stress_command(const StressOptions& options) {
   // Bad names are refused before anything is created or run.
   check_stress_selection(options);
-  prepare_output_folder(options.out);
+  require_writable_folder("--out", options.out);
   const Stopwatch stopwatch;
   const std::vector<StressRow> rows = run_stress_cases(options);
   const double total = stopwatch.seconds();

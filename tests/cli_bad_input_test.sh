@@ -84,6 +84,11 @@ expect_2 "render bad setting" "max_bounces" "${render[@]}" --scene "$f" --set ma
 expect_2 "render setting not a number" "max_bounces" "${render[@]}" --scene "$f" --set max_bounces=lots
 expect_2 "render no budget" "budget" render --scene "$f" --algorithm path --output "$work/out/r.exr"
 expect_2 "render output is a folder" "out" render --scene "$f" --algorithm path --spp 1 --output "$work/out"
+# An output that cannot be written is refused before the render, naming the folder.
+expect_2 "render output not writable" "--out: /proc: cannot write into the folder" \
+  render --scene "$f" --algorithm path --spp 1 --out /proc/r.exr
+expect_2 "render output under a file" "--out: $fixtures/a-file: exists and is not a folder" \
+  render --scene "$f" --algorithm path --spp 1 --out "$fixtures/a-file/r.exr"
 expect_2 "render huge exposure" "--exposure" "${render[@]}" --scene "$f" --exposure 1000
 
 # reference
