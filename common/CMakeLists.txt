@@ -7,6 +7,7 @@ add_library(gibench_common STATIC
   content_hash.cpp
   features.cpp
   film.cpp
+  film_z_test.cpp
   image_io.cpp
   json_reader.cpp
   lights.cpp

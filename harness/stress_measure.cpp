@@ -5,6 +5,7 @@
 
 #include "algorithms/registry.h"
 #include "common/accel.h"
+#include "common/film_z_test.h"
 #include "common/json_reader.h"
 #include "common/scene_loader.h"
 #include "common/settings.h"
@@ -82,27 +83,21 @@ StressRender stress_render(const Scene& scene, const std::string& algorithm, uin
 }
 
 FilmComparison compare_films(const Film& a, const Film& b, double b_factor, double variance_floor) {
-  const size_t tests = a.pixel_count() * 3;
-  const double alpha = stats::sidak_alpha(0.01, tests);
+  // b's own sample variance, floored like a's, scaled by f² (docs/stress.md, "The Z-test").
   const double floor = variance_floor * b_factor * b_factor;
+  const FilmZTest test = film_z_test(
+      a,
+      [&](int x, int y, dvec3& expected, dvec3& variance) {
+        const double n_b = static_cast<double>(std::max<uint64_t>(b.pixel(x, y).samples, 1));
+        const dvec3 var_b = b.sample_variance(x, y);
+        expected = b_factor * b.mean(x, y);
+        for (int c = 0; c < 3; ++c)
+          variance[c] = std::max(b_factor * b_factor * var_b[c], floor) / n_b;
+      },
+      0.01, floor);
   FilmComparison out;
-  size_t passed = 0;
-  for (int y = 0; y < a.height(); ++y) {
-    for (int x = 0; x < a.width(); ++x) {
-      const dvec3 mean_a = a.mean(x, y), mean_b = b.mean(x, y);
-      const dvec3 var_a = a.sample_variance(x, y), var_b = b.sample_variance(x, y);
-      const double n_a = static_cast<double>(std::max<uint64_t>(a.pixel(x, y).samples, 1));
-      const double n_b = static_cast<double>(std::max<uint64_t>(b.pixel(x, y).samples, 1));
-      for (int c = 0; c < 3; ++c) {
-        const double se = std::sqrt(std::max(var_a[c], floor) / n_a +
-                                    std::max(b_factor * b_factor * var_b[c], floor) / n_b);
-        const double z = std::fabs(mean_a[c] - b_factor * mean_b[c]) / se;
-        out.worst_z = std::max(out.worst_z, z);
-        if (stats::normal_two_sided_p(z) > alpha) ++passed;
-      }
-    }
-  }
-  out.pass_fraction = static_cast<double>(passed) / static_cast<double>(tests);
+  out.pass_fraction = test.pass_fraction();
+  out.worst_z = test.worst_z;
   return out;
 }
 

@@ -5,6 +5,7 @@
 #include <functional>
 
 #include "common/film.h"
+#include "common/film_z_test.h"
 #include "common/statistics.h"
 
 namespace gibench::testing {
@@ -43,29 +44,19 @@ inline PooledMean pooled_mean(const Film& film, int channel) {
   return out;
 }
 
-// Per-pixel Z-test (Mitsuba 3's render test; docs/testing.md): z = |mean − expected| /
-// sqrt(var/n), variance floored at `variance_floor`, Šidák-corrected α over every
-// pixel×channel test. Returns the fraction of tests that pass.
+// The per-pixel Z-test (common/film_z_test.h) against a closed form: the fraction of the
+// pixel × channel tests that pass.
 inline double pixel_z_test_pass_fraction(const Film& film,
                                          const std::function<dvec3(int, int)>& expected,
                                          double alpha = 0.01, double variance_floor = 1e-4) {
-  const size_t tests = film.pixel_count() * 3;
-  const double alpha_per_test = stats::sidak_alpha(alpha, tests);
-  size_t passed = 0;
-  for (int y = 0; y < film.height(); ++y) {
-    for (int x = 0; x < film.width(); ++x) {
-      const dvec3 mean = film.mean(x, y);
-      const dvec3 variance = film.sample_variance(x, y);
-      const double n = static_cast<double>(film.pixel(x, y).samples);
-      const dvec3 want = expected(x, y);
-      for (int c = 0; c < 3; ++c) {
-        const double se = std::sqrt(std::max(variance[c], variance_floor) / n);
-        const double p = stats::normal_two_sided_p((mean[c] - want[c]) / se);
-        if (p > alpha_per_test) ++passed;
-      }
-    }
-  }
-  return static_cast<double>(passed) / static_cast<double>(tests);
+  return film_z_test(
+             film,
+             [&](int x, int y, dvec3& value, dvec3& variance) {
+               value = expected(x, y);
+               variance = dvec3(0.0);
+             },
+             alpha, variance_floor)
+      .pass_fraction();
 }
 
 // Two-sided critical |z| for family-wise α over `tests` tests.
