@@ -47,9 +47,10 @@ int verify_pins_command(const std::filesystem::path& pinned_folder, const PinSel
 int matrix_command(const std::optional<std::filesystem::path>& config_file,
                    const std::filesystem::path& scenes_folder, const MatrixOptions& options);
 
-// `gibench merge`: shard outputs into one.
+// `gibench merge`: shard outputs into one. Exit 1 when cells are missing, unless
+// `allow_incomplete` (the merged results.json and report are written either way).
 int merge_command(const std::vector<std::filesystem::path>& shards,
-                  const std::filesystem::path& out);
+                  const std::filesystem::path& out, bool allow_incomplete);
 
 // `gibench report DIR [-o FILE]`: the HTML report of a matrix output folder (default
 // DIR/report.html).

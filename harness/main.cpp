@@ -158,6 +158,9 @@ int main(int argc, char** argv) {
   CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
   merge->add_option("shards", merge_inputs, "Shard output folders")->required();
   merge->add_option("--out", merge_out, "Merged output folder")->required();
+  bool merge_allow_incomplete = false;
+  merge->add_flag("--allow-incomplete", merge_allow_incomplete,
+                  "Exit 0 even when cells are missing from every shard");
 
   // slurm
   SlurmCommandOptions slurm_options;
@@ -313,7 +316,7 @@ int main(int argc, char** argv) {
     }
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
-      return merge_command(shards, merge_out);
+      return merge_command(shards, merge_out, merge_allow_incomplete);
     }
     if (*slurm) {
       if (!max_parallel_option->empty()) slurm_options.max_parallel = max_parallel;

@@ -1,5 +1,6 @@
 #include <cstdio>
 
+#include "common/counted.h"
 #include "common/json_reader.h"
 #include "harness/commands.h"
 #include "harness/matrix_runner.h"
@@ -52,11 +53,25 @@ int matrix_command(const std::optional<std::filesystem::path>& config_file,
 }
 
 int merge_command(const std::vector<std::filesystem::path>& shards,
-                  const std::filesystem::path& out) {
-  merge_matrix_outputs(shards, out);
-  std::printf("merged %zu shard folders -> %s\n", shards.size(),
+                  const std::filesystem::path& out, bool allow_incomplete) {
+  const MergeSummary merged = merge_matrix_outputs(shards, out);
+  const size_t present = merged.cells_expected - merged.missing.size();
+  std::printf("merged %s: %zu of %s -> %s\n", counted(shards.size(), "shard folder").c_str(),
+              present, counted(merged.cells_expected, "cell").c_str(),
               (out / "results.json").string().c_str());
-  return write_matrix_report(out) ? 0 : 1;
+  const bool report_ok = write_matrix_report(out);
+  if (merged.missing.empty()) return report_ok ? 0 : 1;
+  // Name a few: enough to find the task that did not run, not a wall of ids.
+  std::string first;
+  for (size_t i = 0; i < std::min<size_t>(merged.missing.size(), 5); ++i)
+    first += (i ? ", " : "") + merged.missing[i];
+  if (merged.missing.size() > 5) first += ", ...";
+  std::fprintf(stderr, "gibench merge: %s missing (%s): %s\n",
+               counted(merged.missing.size(), "cell is", "cells are").c_str(), first.c_str(),
+               allow_incomplete ? "the merged results are incomplete (--allow-incomplete)"
+                                : "give every shard folder, or --allow-incomplete to accept a "
+                                  "partial result");
+  return allow_incomplete && report_ok ? 0 : 1;
 }
 
 }  // namespace gibench

@@ -456,7 +456,7 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
   return summary;
 }
 
-void merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& out) {
+MergeSummary merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& out) {
   if (shards.empty()) throw InputError("gibench merge", "", "give at least one shard folder");
   std::optional<json> source;
   for (const fs::path& shard : shards) {
@@ -488,6 +488,11 @@ void merge_matrix_outputs(const std::vector<fs::path>& shards, const fs::path& o
   write_text_file_atomically(out / "matrix-config.json", source->dump(2) + "\n");
   // Exactly what one unsharded run writes.
   assemble_results(config, all, out, {{"index", 0}, {"count", 1}}, Assembly::Final);
+  MergeSummary summary;
+  summary.cells_expected = all.size();
+  for (const CellSpec& cell : all)
+    if (!read_json_file(cell_file(out, cell))) summary.missing.push_back(cell.id);
+  return summary;
 }
 
 }  // namespace gibench

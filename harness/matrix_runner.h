@@ -48,11 +48,18 @@ void prepare_matrix_output(const MatrixConfig& config, const std::filesystem::pa
 std::vector<CellSpec> uncommitted_cells(const MatrixConfig& config,
                                         const std::filesystem::path& out);
 
+// What a merge found: the configuration's cells and those no shard holds a valid cell.json
+// for (a shard not given, a task that never ran or was killed before it wrote its cell).
+struct MergeSummary {
+  size_t cells_expected = 0;
+  std::vector<std::string> missing;  // cell ids, in the configuration's order
+};
+
 // Joins shard output folders (same configuration) into `out`, with results.json assembled
 // exactly as a single run would have written it. `out` may be one of the shards (the cells
 // of a distributed run all live in one folder): its cells stay where they are.
-void merge_matrix_outputs(const std::vector<std::filesystem::path>& shards,
-                          const std::filesystem::path& out);
+MergeSummary merge_matrix_outputs(const std::vector<std::filesystem::path>& shards,
+                                  const std::filesystem::path& out);
 
 // Parses "I/N" with 0 ≤ I < N.
 std::pair<size_t, size_t> parse_shard(const std::string& text);

@@ -87,6 +87,18 @@ check "cell lines run concurrently" bash -c "xargs -P 2 -d '\n' -I{} bash -c {} 
 check "per-cell tasks leave results.json to the merge" [ ! -e "$work/farm/results.json" ]
 run merge "$work/farm" --out "$work/farm"
 check "merge in place exits 0" [ "$status" -eq 0 ]
+check "merge counts the cells" stdout_has "merged 1 shard folder: $cells of $cells cells"
+# A cell no shard holds: the merge says how many are missing and exits 1, unless told that a
+# partial result is wanted.
+cp -r "$work/farm" "$work/partial"
+rm -rf "$work/partial/cells/$(ls "$work/partial/cells" | head -1)"
+run merge "$work/partial" --out "$work/partial-merged"
+check "merge with a missing cell: exit 1" [ "$status" -eq 1 ]
+check "merge with a missing cell: says how many" stderr_has "1 cell is missing"
+check "merge with a missing cell: results written, incomplete" python3 -c "
+import json, sys; r = json.load(open('$work/partial-merged/results.json')); sys.exit(r['complete'])"
+run merge "$work/partial" --out "$work/partial-merged" --allow-incomplete
+check "merge --allow-incomplete: exit 0" [ "$status" -eq 0 ]
 run matrix --config "$work/matrix.json" --out "$work/local" --store "$work/local-store"
 check "local run exits 0" [ "$status" -eq 0 ]
 check "farm results equal the local run" python3 - "$work/local/results.json" "$work/farm/results.json" <<'PY'

@@ -215,6 +215,16 @@ TEST_F(MatrixTest, MergedShardsEqualTheUnshardedRun) {
   }
   EXPECT_EQ(whole["derived"]["furnace"]["equal_samples"],
             merged["derived"]["furnace"]["equal_samples"]);
+  // Without the third shard its cells are missing, and the merge says which.
+  const MergeSummary partial =
+      merge_matrix_outputs({root_ / "shard0", root_ / "shard1"}, root_ / "partial");
+  EXPECT_EQ(partial.cells_expected, whole["cells"].size());
+  EXPECT_FALSE(partial.missing.empty());
+  EXPECT_LT(partial.missing.size(), partial.cells_expected);
+  EXPECT_EQ(results(root_ / "partial")["complete"], false);
+  EXPECT_TRUE(
+      merge_matrix_outputs({root_ / "shard0", root_ / "shard1", root_ / "shard2"}, root_ / "merged")
+          .missing.empty());
   EXPECT_THROW(parse_shard("3/3"), InputError);
   EXPECT_EQ(parse_shard("1/4"), std::make_pair(size_t{1}, size_t{4}));
 }
