@@ -188,16 +188,8 @@ json load_stress_results(const fs::path& file) {
 
 }  // namespace
 
-ReportData load_report_data(const fs::path& folder) {
-  if (!fs::is_directory(folder))
-    throw InputError(folder.string(), "",
-                     "is not a folder (give a `gibench matrix` output folder)");
-  const fs::path results_file = folder / "results.json";
-  if (!fs::is_regular_file(results_file))
-    throw InputError(results_file.string(), "",
-                     "is missing: the folder is not a `gibench matrix` output");
-  const json root = load_json_file(results_file);
-  const JsonValue root_value(root, results_file.string());
+ReportData parse_report_results(const json& root, const std::string& file, const fs::path& folder) {
+  const JsonValue root_value(root, file);
   JsonObject top = root_value.as_object();
 
   ReportData data;
@@ -240,12 +232,12 @@ ReportData load_report_data(const fs::path& folder) {
   for (size_t i = 0; i < cell_values.size(); ++i) {
     ReportCell cell = read_cell(cell_values[i]);
     if (cell.scene_index >= scene_files.size())
-      JsonValue(cell_values[i].json()["scene_index"], results_file.string(),
+      JsonValue(cell_values[i].json()["scene_index"], file,
                 json_child_path(cell_values[i].path(), "scene_index"))
           .fail_expected(
               fmt::format("an index below the {} configured scenes", scene_files.size()));
     if (cell.budget_index >= data.budgets.size())
-      JsonValue(cell_values[i].json()["budget_index"], results_file.string(),
+      JsonValue(cell_values[i].json()["budget_index"], file,
                 json_child_path(cell_values[i].path(), "budget_index"))
           .fail_expected(
               fmt::format("an index below the {} configured budgets", data.budgets.size()));
@@ -279,6 +271,25 @@ ReportData load_report_data(const fs::path& folder) {
                         : json::object();
     for (size_t i = 0; i < data.cells.size(); ++i)
       if (data.cells[i].scene_index == s) scene.cells.push_back(i);
+    data.scenes.push_back(std::move(scene));
+  }
+  return data;
+}
+
+ReportData load_report_data(const fs::path& folder) {
+  if (!fs::is_directory(folder))
+    throw InputError(folder.string(), "",
+                     "is not a folder (give a `gibench matrix` output folder)");
+  const fs::path results_file = folder / "results.json";
+  if (!fs::is_regular_file(results_file))
+    throw InputError(results_file.string(), "",
+                     "is missing: the folder is not a `gibench matrix` output");
+  ReportData data =
+      parse_report_results(load_json_file(results_file), results_file.string(), folder);
+
+  // The files results.json names: each scene's reference (from its first cell that used one)
+  // and the stress results beside it.
+  for (ReportScene& scene : data.scenes) {
     for (size_t i : scene.cells)
       if (!data.cells[i].reference_folder.empty()) {
         scene.reference =
@@ -293,7 +304,6 @@ ReportData load_report_data(const fs::path& folder) {
     } else if (scene.reference.problem.empty()) {
       scene.reference.problem = "no cell of this scene ran, so no reference was used";
     }
-    data.scenes.push_back(std::move(scene));
   }
   data.stress = load_stress_results(folder / "stress.json");
   return data;

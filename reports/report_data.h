@@ -95,6 +95,13 @@ struct ReportData {
   std::vector<const ReportCell*> scene_cells(size_t scene) const;
 };
 
+// What load_report_data checks in results.json, from the parsed file (`file` names it in
+// messages), without reading any file: each scene's `reference` is left not found and without
+// a problem, its `display_name` is its key, and `stress` is null. `folder` is only recorded.
+// The results fuzzer calls this (docs/testing.md, "Fuzzing").
+ReportData parse_report_results(const nlohmann::json& root, const std::string& file,
+                                const std::filesystem::path& folder);
+
 // Reads DIR/results.json and the reference provenance its cells name. InputError for a
 // missing folder or file, malformed JSON (line:column) or content that does not match
 // docs/results-schema.md (JSON path). A missing reference is not an error: the report says so.
