@@ -4,9 +4,10 @@
 # on the default suite (the statistical gates, docs/check.md), then the same ctest suite
 # built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize";
 # without the `faults` tests, which run real check cases in faulty binaries and are not built
-# there, docs/check.md), then a 30-second libFuzzer smoke run of the scene loader (scripts/fuzz.sh). After the
-# Release suite, the distributed matrix runs against a real single-node Slurm started on this
-# machine (tests/slurm_test.sh, about 45 s; scripts/setup.sh --slurm installs Slurm and munge).
+# there, docs/check.md), then a 30-second libFuzzer smoke run of the four input readers
+# (scripts/fuzz.sh). After the Release suite, the distributed matrix runs against a real
+# single-node Slurm started on this machine (tests/slurm_test.sh, about 45 s;
+# scripts/setup.sh --slurm installs Slurm and munge).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh
@@ -31,5 +32,5 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE 'slurm|faults')
 
-echo "== fuzz smoke run (scene loader, 30 s)"
+echo "== fuzz smoke run (four input readers, 30 s in all)"
 bash scripts/fuzz.sh 30
