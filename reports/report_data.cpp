@@ -212,9 +212,10 @@ ReportData parse_report_results(const json& root, const std::string& file, const
     entry.definition = budget.json();
     const std::string kind = b.exactly_one_of({"samples", "seconds"});
     entry.equal_time = kind == "seconds";
-    const double amount = b.get_double(kind, Range::greater_than(0));
-    entry.label = entry.equal_time ? fmt::format("{:g}s", amount)
-                                   : fmt::format("{}spp", static_cast<uint64_t>(amount));
+    // A sample budget is a whole number of passes, as in the configuration it came from.
+    entry.label = entry.equal_time
+                      ? fmt::format("{:g}s", b.get_double(kind, Range::greater_than(0)))
+                      : fmt::format("{}spp", b.required(kind).as_int64(Range::at_least(1)));
     data.budgets.push_back(entry);
   }
   std::vector<std::string> scene_files;

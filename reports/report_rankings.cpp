@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -28,6 +30,16 @@ constexpr const char* kEqualSamplesRule =
     "variants whose pass is one sample per pixel (the others are listed, not ranked); "
     "variants within 10× the reference's noise floor share one tie, never a win; “=” shares "
     "a rank where the per-seed relMSE ranges (min – max) overlap.";
+
+// A ranking entry's `rank`: a whole number that fits an int, else none. results.json is input,
+// and converting a double outside int's range (1e30) to int is undefined behaviour.
+std::optional<int> rank_of(const json& entry) {
+  const double rank = json_number(entry, "rank");
+  if (!(rank >= std::numeric_limits<int>::min() && rank <= std::numeric_limits<int>::max()) ||
+      rank != std::floor(rank))
+    return std::nullopt;
+  return static_cast<int>(rank);
+}
 
 std::string plain_seconds(double seconds) {
   return std::isfinite(seconds) ? fmt::format("{:.3g} s", seconds) : kMissingValue;
@@ -134,8 +146,7 @@ std::string ranked_row(const json& entry, const json& conclusions, bool equal_ti
                     format_number(floor) + "), not a win");
   } else {
     row_class.clear();
-    const double rank_number = json_number(entry, "rank");
-    const int rank = std::isfinite(rank_number) ? static_cast<int>(rank_number) : 0;
+    const int rank = rank_of(entry).value_or(0);
     const auto count = rank_counts.find(rank);
     rank_text = (count != rank_counts.end() && count->second > 1 ? "=" : "") + std::to_string(rank);
     const std::string separation = json_string(entry, "separation_from_previous");
@@ -203,8 +214,8 @@ std::string ranking_table(const ReportScene& scene, const ReportBudget& budget) 
     if (ranking.empty()) out += colspan + "nothing ranked</td></tr>";
     std::map<int, int> rank_counts;
     for (const json& entry : ranking)
-      if (entry.is_object() && entry.value("rank", json()).is_number_integer())
-        ++rank_counts[entry["rank"].get<int>()];
+      if (entry.is_object() && entry.value("rank", json()).is_number_integer() && rank_of(entry))
+        ++rank_counts[*rank_of(entry)];
     std::string previous;
     for (const json& entry : ranking) {
       if (!entry.is_object()) continue;

@@ -273,6 +273,14 @@ TEST_F(ReportFolderTest, WrongContentNamesTheJsonPath) {
   r["cells"][0]["status"] = "ok";  // an ok cell must have checkpoints
   write_results(r.dump());
   EXPECT_NE(std::string(load_error().what()).find("checkpoints"), std::string::npos);
+  // A sample budget is a whole number of passes; 1e30 would overflow the label's integer
+  // (found by fuzzing results.json, docs/stress.md).
+  for (const json& samples : {json(1e30), json(2.5), json(0)}) {
+    r = minimal_results();
+    r["config"]["budgets"][0]["samples"] = samples;
+    write_results(r.dump());
+    EXPECT_EQ(load_error().where(), "config.budgets[0].samples") << samples;
+  }
   r = minimal_results();
   r["schema_version"] = 7;
   write_results(r.dump());

@@ -109,6 +109,25 @@ TEST(ReportTables, RankingsShowTiesSharedRanksAndTheVariantsNotRanked) {
             std::string::npos);
 }
 
+// A rank that is not a whole number within int's range (2.5, 1e30, 2^40) is shown as 0 and
+// shares nothing: converting a double beyond int's range to int is undefined behaviour,
+// which the sanitizer suite would report (found by fuzzing results.json, docs/stress.md).
+TEST(ReportTables, RanksThatAreNotIntsAreShownAsZero) {
+  ReportData data;
+  data.budgets = {{"4spp", false, {{"samples", 4}}}};
+  ReportScene scene;
+  scene.derived = {
+      {"equal_samples",
+       {{"4spp", conclusions("samples", 4, 0.001,
+                             {ranked("a", 2.5, 0.2, 0.19, 0.21), ranked("b", 1e30, 0.3, 0.29, 0.31),
+                              ranked("c", int64_t{1} << 40, 0.4, 0.39, 0.41),
+                              ranked("d", 2, 0.5, 0.49, 0.51)})}}}};
+  data.scenes.push_back(scene);
+  const std::string html = ranking_tables(data, 0);
+  EXPECT_EQ(count_of(html, "<td class=\"num\">0</td>"), 3u);
+  EXPECT_EQ(count_of(html, "<td class=\"num\">2</td>"), 1u);
+}
+
 // The summary names the winner only for a real win, and the tie otherwise; mean ranks are
 // per budget, with no column across budgets of different kinds.
 TEST(ReportTables, SummaryWinsAreRealAndMeanRanksStayPerBudget) {
