@@ -15,6 +15,8 @@ add_library(gibench_harness STATIC
   matrix_derived.cpp
   matrix_ranking.cpp
   matrix_runner.cpp
+  cell_watchdog.cpp
+  child_process.cpp
   reference_command.cpp
   reference_exr.cpp
   reference_store.cpp

@@ -151,6 +151,18 @@ int main(int argc, char** argv) {
       matrix->add_option("--cell", cell_index,
                          "Run only cell INDEX into a prepared --out (one task of gibench slurm)");
   cell_option->excludes(matrix->get_option("--shard"));
+  std::string watchdog_text, watchdog_seconds_text;
+  matrix
+      ->add_option("--watchdog", watchdog_text,
+                   "Run each cell in a child process and kill it, recorded as failed, after "
+                   "FACTOR x its budget (default 10; 0 or off: no deadline from the budget; "
+                   "docs/results-schema.md)")
+      ->type_name("FACTOR");
+  matrix
+      ->add_option("--watchdog-seconds", watchdog_seconds_text,
+                   "Kill any cell, whatever its budget, after S seconds (runs it in a child "
+                   "process even with --watchdog 0)")
+      ->type_name("S");
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
@@ -175,6 +187,15 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 4096));
   slurm->add_option("--time-limit", slurm_options.time_limit, "sbatch --time for every job");
   slurm->add_option("--store", slurm_store_text, "Reference store folder on a shared file system");
+  std::string slurm_watchdog_text, slurm_watchdog_seconds_text;
+  slurm
+      ->add_option("--watchdog", slurm_watchdog_text,
+                   "Every task's gibench matrix --watchdog FACTOR (default 10)")
+      ->type_name("FACTOR");
+  slurm
+      ->add_option("--watchdog-seconds", slurm_watchdog_seconds_text,
+                   "Every task's gibench matrix --watchdog-seconds S")
+      ->type_name("S");
   slurm->add_flag("--submit", slurm_options.submit, "Submit the jobs (default: write them only)");
   std::string report_folder, report_output;
   CLI::App* report = app.add_subcommand(
@@ -296,6 +317,11 @@ int main(int argc, char** argv) {
       return reference_command(reference_request, store, external);
     }
     if (*matrix) {
+      // Checked first: a bad value stops the run before any cell (exit 2).
+      matrix_options.watchdog.factor =
+          watchdog_text.empty() ? kDefaultWatchdogFactor : parse_watchdog_factor(watchdog_text);
+      if (!watchdog_seconds_text.empty())
+        matrix_options.watchdog.cap_seconds = parse_watchdog_seconds(watchdog_seconds_text);
       matrix_options.out = matrix_out;
       std::optional<std::filesystem::path> store, config;
       if (!matrix_store_text.empty()) store = matrix_store_text;
@@ -314,6 +340,16 @@ int main(int argc, char** argv) {
       return merge_command(shards, merge_out);
     }
     if (*slurm) {
+      // Checked here as `gibench matrix` checks them, so that no task fails on them.
+      if (!slurm_watchdog_text.empty()) {
+        parse_watchdog_factor(slurm_watchdog_text);
+        slurm_options.watchdog_options.emplace_back("--watchdog", slurm_watchdog_text);
+      }
+      if (!slurm_watchdog_seconds_text.empty()) {
+        parse_watchdog_seconds(slurm_watchdog_seconds_text);
+        slurm_options.watchdog_options.emplace_back("--watchdog-seconds",
+                                                    slurm_watchdog_seconds_text);
+      }
       if (!max_parallel_option->empty()) slurm_options.max_parallel = max_parallel;
       if (!slurm_store_text.empty()) slurm_options.store = slurm_store_text;
       return slurm_command(slurm_options);

@@ -27,11 +27,13 @@ bool write_matrix_report(const std::filesystem::path& out) {
 
 int matrix_command(const std::optional<std::filesystem::path>& config_file,
                    const std::filesystem::path& scenes_folder, const MatrixOptions& options) {
-  // Resuming without --config finishes the folder's own run, whatever configuration it was
-  // (its scene paths were resolved when it started).
+  // Resuming, or running one cell, without --config works on the folder's own run, whatever
+  // configuration it was (its scene paths were resolved when it started). The watchdog runs
+  // its cells that way (docs/results-schema.md, "The watchdog").
   const std::filesystem::path saved = options.out / "matrix-config.json";
+  const bool folder_run = options.resume || options.cell_index.has_value();
   const MatrixConfig config = config_file ? load_matrix_config(*config_file)
-                              : options.resume && std::filesystem::exists(saved)
+                              : folder_run && std::filesystem::exists(saved)
                                   ? parse_matrix_config(load_json_file(saved), saved.string(), "")
                                   : default_matrix_config(scenes_folder);
   const MatrixSummary summary = run_matrix(config, options);

@@ -20,6 +20,7 @@
 #include "common/metrics.h"
 #include "common/reference_noise.h"
 #include "common/stopwatch.h"
+#include "harness/child_process.h"
 #include "harness/matrix_bias_variance.h"
 #include "harness/matrix_derived.h"
 #include "harness/reference_store.h"
@@ -169,8 +170,10 @@ class MatrixRun {
     return request;
   }
 
+  // Built (or read) once per scene, by the process that supervises the cells when the
+  // watchdog is on: a reference is not a cell and gets no cell deadline.
   const Reference* reference(size_t index) {
-    SceneContext& context = scene(index);
+    SceneContext& context = *scenes_.at(index);
     if (!context.reference_tried) {
       context.reference_tried = true;
       const ReferenceRequest request = reference_request(index);
@@ -184,25 +187,58 @@ class MatrixRun {
     return context.reference ? &*context.reference : nullptr;
   }
 
-  json run_cell(const CellSpec& cell) {
+  // What every cell record starts with: which cell, and where and when it ran.
+  json cell_header(const CellSpec& cell) const {
     const AlgorithmVariant& variant = config_.variants[cell.variant];
     const Budget& budget = config_.budgets[cell.budget];
-    json out = {{"id", cell.id},
-                {"index", cell.index},
-                {"scene", config_.scenes[cell.scene].string()},
-                {"scene_index", cell.scene},
-                {"algorithm", variant.algorithm},
-                {"label", variant.label},
-                {"budget", budget.to_json()},
-                {"budget_label", budget.label()},
-                {"budget_index", cell.budget},
-                {"seed", cell.seed},
-                // Where the cell ran: a distributed run spreads cells over nodes, and
-                // equal-time comparisons are only fair on one CPU model (matrix_derived.h).
-                {"host", machine_["host"]},
-                {"cpu", machine_["cpu"]},
-                // Times from a machine busy with other work are slower and noisier.
-                {"load_average_at_start", load_average()}};
+    return {{"id", cell.id},
+            {"index", cell.index},
+            {"scene", config_.scenes[cell.scene].string()},
+            {"scene_index", cell.scene},
+            {"algorithm", variant.algorithm},
+            {"label", variant.label},
+            {"budget", budget.to_json()},
+            {"budget_label", budget.label()},
+            {"budget_index", cell.budget},
+            {"seed", cell.seed},
+            // Where the cell ran: a distributed run spreads cells over nodes, and
+            // equal-time comparisons are only fair on one CPU model (matrix_derived.h).
+            {"host", machine_["host"]},
+            {"cpu", machine_["cpu"]},
+            // Times from a machine busy with other work are slower and noisier.
+            {"load_average_at_start", load_average()}};
+  }
+
+  json failed_record(const CellSpec& cell, const std::string& reason) const {
+    json out = cell_header(cell);
+    out["status"] = "failed";
+    out["reason"] = reason;
+    return out;
+  }
+
+  // The record of a cell that has nothing to render: not applicable (the algorithm cannot
+  // model the scene) or failed for want of a reference. Nothing when the cell renders.
+  std::optional<json> record_without_render(const CellSpec& cell) {
+    const AlgorithmInfo info = find_algorithm(config_.variants[cell.variant].algorithm).info();
+    const SceneContext& context = *scenes_.at(cell.scene);
+    const FeatureSet missing = required_features(*context.scene).missing_from(info.supported);
+    if (!missing.empty()) {
+      json out = cell_header(cell);
+      out["status"] = "not_applicable";
+      out["missing_features"] = missing.names();
+      out["reason"] = "'" + info.name + "' cannot model " + join_feature_names(missing);
+      return out;
+    }
+    if (!reference(cell.scene))
+      return failed_record(cell, "no reference: " + context.reference_error);
+    return std::nullopt;
+  }
+
+  json run_cell(const CellSpec& cell) {
+    if (std::optional<json> record = record_without_render(cell)) return *record;
+    const AlgorithmVariant& variant = config_.variants[cell.variant];
+    const Budget& budget = config_.budgets[cell.budget];
+    json out = cell_header(cell);
     auto fail = [&](const std::string& reason) {
       out["status"] = "failed";
       out["reason"] = reason;
@@ -212,15 +248,7 @@ class MatrixRun {
     SceneContext& context = scene(cell.scene);
     const AlgorithmEntry& entry = find_algorithm(variant.algorithm);
     const AlgorithmInfo info = entry.info();
-    const FeatureSet missing = required_features(*context.scene).missing_from(info.supported);
-    if (!missing.empty()) {
-      out["status"] = "not_applicable";
-      out["missing_features"] = missing.names();
-      out["reason"] = "'" + info.name + "' cannot model " + join_feature_names(missing);
-      return out;
-    }
     const Reference* reference = this->reference(cell.scene);
-    if (!reference) return fail("no reference: " + context.reference_error);
 
     try {
       const Settings settings =
@@ -314,6 +342,105 @@ std::optional<json> committed_cell(const fs::path& out, const CellSpec& cell) {
   auto record = read_json_file(cell_file(out, cell));
   if (!record || !record->is_object() || record->value("status", "") == "failed") return {};
   return record;
+}
+
+// The last line a cell's process printed (for a failure's reason), shortened.
+std::string last_output_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  constexpr size_t kLongest = 300;
+  if (last.size() > kLongest) last = last.substr(0, kLongest) + "...";
+  return last;
+}
+
+// What the finished ok cells of `cell`'s scene and variant cost per pass: the estimate behind
+// a sample-budget cell's deadline (harness/cell_watchdog.h).
+std::optional<PassCost> finished_pass_cost(const fs::path& out, const std::vector<CellSpec>& all,
+                                           const CellSpec& cell) {
+  std::vector<json> finished;
+  for (const CellSpec& other : all)
+    if (other.scene == cell.scene && other.variant == cell.variant && other.index != cell.index)
+      if (auto record = read_json_file(cell_file(out, other))) finished.push_back(*record);
+  return pass_cost_of(finished);
+}
+
+struct SupervisedCell {
+  json record;
+  bool committed_by_child = false;  // the child wrote cell.json itself
+};
+
+// Runs `cell` as `gibench matrix --cell I` in a child process under the watchdog
+// (docs/results-schema.md, "The watchdog"). The child measures and records the cell exactly
+// as an in-process run does, so its process start is not part of any measured time. When it
+// hangs past its deadline or dies without committing a cell.json, the record says so here.
+SupervisedCell run_cell_in_child(const MatrixRun& run, const MatrixConfig& config,
+                                 const MatrixOptions& options, const std::vector<CellSpec>& all,
+                                 const CellSpec& cell) {
+  const fs::path folder = options.out / "cells" / cell.id;
+  fs::create_directories(folder);
+  // A failed record from an earlier attempt must not pass for this attempt's result.
+  std::error_code ignored;
+  fs::remove(cell_file(options.out, cell), ignored);
+  const std::optional<CellDeadline> deadline = cell_deadline(
+      options.watchdog, config.budgets[cell.budget], finished_pass_cost(options.out, all, cell));
+  // The same binary (a fault-injection build runs its own faulty copy), with the watchdog
+  // off in the child: it is the cell's process, not another supervisor.
+  const std::vector<std::string> argv = {"/proc/self/exe", "matrix",
+                                         "--out",          fs::absolute(options.out).string(),
+                                         "--store",        fs::absolute(options.store).string(),
+                                         "--threads",      std::to_string(options.threads),
+                                         "--cell",         std::to_string(cell.index),
+                                         "--watchdog",     "0"};
+  // Made now: its load average is the one at the cell's start.
+  json header = run.cell_header(cell);
+  const fs::path log = folder / "process.log";
+  const std::string log_name = "cells/" + cell.id + "/process.log";
+  const ChildOutcome outcome = run_child_process(
+      argv, log, deadline ? std::optional(deadline->seconds) : std::nullopt, kWatchdogGraceSeconds);
+
+  SupervisedCell result;
+  std::optional<json> record = read_json_file(cell_file(options.out, cell));
+  if (record && record->is_object() && record->contains("status")) {
+    // Committed by the child. Even if the watchdog fired as the child was exiting, the
+    // record was complete and measured: it stands.
+    result.record = std::move(*record);
+    result.committed_by_child = true;
+    if (result.record["status"] != "failed") fs::remove(log, ignored);
+    return result;
+  }
+  auto failed = [&](const std::string& reason) {
+    header["status"] = "failed";
+    header["reason"] = reason;
+    return header;
+  };
+  const std::string last_line = last_output_line(log);
+  const std::string said = last_line.empty() ? "" : "; its last output: " + last_line;
+  switch (outcome.kind) {
+    case ChildOutcome::Kind::TimedOut:
+      result.record = failed(watchdog_reason(*deadline, outcome.seconds));
+      result.record["watchdog"] = {{"deadline_seconds", deadline->seconds},
+                                   {"rule", deadline->rule},
+                                   {"killed_after_seconds", outcome.seconds},
+                                   {"signal", describe_signal(outcome.signal)}};
+      break;
+    case ChildOutcome::Kind::Signaled:
+      result.record =
+          failed(fmt::format("crashed: the cell's process was killed by {} after {:.1f} s{}",
+                             describe_signal(outcome.signal), outcome.seconds, said));
+      result.record["process"] = {{"signal", describe_signal(outcome.signal)}};
+      break;
+    case ChildOutcome::Kind::Exited:
+      result.record =
+          failed(fmt::format("crashed: the cell's process exited with code {} after {:.1f} s "
+                             "without recording the cell{}",
+                             outcome.exit_code, outcome.seconds, said));
+      result.record["process"] = {{"exit_code", outcome.exit_code}};
+      break;
+  }
+  result.record["process_log"] = log_name;
+  return result;
 }
 
 // results.json from the cell files present in `out`, for the cells in `cells`. The
@@ -438,9 +565,20 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
                  mine.size(), cell.id.c_str(), format_duration(elapsed).c_str(),
                  format_duration(eta).c_str(), terminal ? "" : "\n");
     std::fflush(stderr);
-    const json result = run.run_cell(cell);
+    json result;
+    bool committed_by_child = false;
+    if (std::optional<json> record = run.record_without_render(cell)) {
+      result = std::move(*record);
+    } else if (options.watchdog.enabled()) {
+      SupervisedCell supervised = run_cell_in_child(run, config, options, all, cell);
+      result = std::move(supervised.record);
+      committed_by_child = supervised.committed_by_child;
+    } else {
+      result = run.run_cell(cell);
+    }
     // The cell file is the commit point: written last, atomically, after its images.
-    write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
+    if (!committed_by_child)
+      write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
     ++computed_now;
     ++summary.cells_computed;
     const std::string status = result["status"];

@@ -7,12 +7,14 @@
 //   results.json                every finished cell + derived rankings (docs/results-schema.md)
 //   cells/<id>/cell.json        one cell: status, timings, checkpoints with metrics
 //   cells/<id>/image.exr, .png  the cell's final image (linear EXR, sRGB preview)
+//   cells/<id>/process.log      with the watchdog, what a failed cell's process printed
 #pragma once
 
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <optional>
 
+#include "harness/cell_watchdog.h"
 #include "harness/matrix_config.h"
 
 namespace gibench {
@@ -27,6 +29,10 @@ struct MatrixOptions {
   // folder must already hold the same matrix-config.json, a cell with a valid cell.json is
   // skipped, and results.json is left to the merge step, since many tasks share the folder.
   std::optional<size_t> cell_index;
+  // When enabled, each computed cell runs as `gibench matrix --cell I` in a child process
+  // with a deadline, and a cell that hangs or crashes there is recorded as failed
+  // (harness/cell_watchdog.h). Off here; the command line turns it on by default.
+  WatchdogPolicy watchdog;
 };
 
 struct MatrixSummary {

@@ -71,6 +71,7 @@ int slurm_command(const SlurmCommandOptions& options) {
   run.gibench_binary = fs::read_symlink("/proc/self/exe");
   run.config_copy = run.out / "matrix-config.json";
   run.threads_per_task = options.cpus_per_task;
+  run.watchdog_options = options.watchdog_options;
   const fs::path slurm = run.out / "slurm";
   // The manifests hold one command per line, so no path in them may break a line.
   auto require_one_line = [](const std::string& option, const fs::path& path) {

@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace gibench {
 
@@ -14,6 +16,9 @@ struct SlurmCommandOptions {
   std::optional<size_t> max_parallel;  // tasks of one array running at once
   std::string partition, constraint, time_limit;
   int cpus_per_task = 1;
+  // {"--watchdog", F}, {"--watchdog-seconds", S} for every task's `gibench matrix --cell`, checked
+  // (docs/distributed.md, "Cells that hang"); empty: the tasks' default watchdog.
+  std::vector<std::pair<std::string, std::string>> watchdog_options;
   bool submit = false;  // false: write the scripts only
 };
 

@@ -87,11 +87,14 @@ bool scene_needs_reference(const MatrixConfig& config, size_t scene,
 
 DistributedPlan plan_distributed_run(const MatrixConfig& config, const DistributedRun& run) {
   DistributedPlan plan;
+  std::string watchdog;
+  for (const auto& [option, value] : run.watchdog_options)
+    watchdog += " " + option + " " + shell_quote(value);
   for (const CellSpec& cell : enumerate_cells(config))
     plan.cell_commands.push_back(fmt::format(
-        "{} matrix --config {} --out {} --store {} --threads {} --cell {}",
+        "{} matrix --config {} --out {} --store {} --threads {}{} --cell {}",
         shell_quote(run.gibench_binary), shell_quote(run.config_copy), shell_quote(run.out),
-        shell_quote(run.store), run.threads_per_task, cell.index));
+        shell_quote(run.store), run.threads_per_task, watchdog, cell.index));
 
   const std::vector<CellSpec> missing = uncommitted_cells(config, run.out);
   for (const CellSpec& cell : missing) plan.missing_cells.push_back(cell.index);

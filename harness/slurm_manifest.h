@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "harness/matrix_config.h"
@@ -21,6 +22,8 @@ struct DistributedRun {
   std::filesystem::path config_copy;  // out/matrix-config.json: what every task runs
   std::filesystem::path store;        // the shared reference store
   int threads_per_task = 1;
+  std::vector<std::pair<std::string, std::string>>
+      watchdog_options;  // option, value: given to every cell command
 };
 
 struct DistributedPlan {

@@ -110,6 +110,18 @@ expect_2 "matrix malformed config" "malformed.json" "${matrix[@]}" --config "$fi
 expect_2 "matrix bad shard" "--shard" "${matrix[@]}" --shard 5/4
 expect_2 "matrix shard not a fraction" "--shard" "${matrix[@]}" --shard half
 expect_2 "matrix negative threads" "--threads" "${matrix[@]}" --threads -1
+expect_2 "matrix watchdog negative" "--watchdog: -1: expected a factor of at least 2" \
+  "${matrix[@]}" --watchdog -1
+expect_2 "matrix watchdog below 2" "--watchdog: 1.5: expected a factor of at least 2" \
+  "${matrix[@]}" --watchdog 1.5
+expect_2 "matrix watchdog not a number" "--watchdog: ten: expected a factor" "${matrix[@]}" --watchdog ten
+expect_2 "matrix watchdog nan" "--watchdog: nan: expected a factor" "${matrix[@]}" --watchdog nan
+expect_2 "matrix watchdog seconds zero" "--watchdog-seconds: 0: expected a number of seconds above 0" \
+  "${matrix[@]}" --watchdog-seconds 0
+expect_2 "matrix watchdog seconds infinite" "--watchdog-seconds: inf: expected a number of seconds" \
+  "${matrix[@]}" --watchdog-seconds inf
+expect_2 "matrix watchdog seconds with a unit" "--watchdog-seconds: 30s: expected a number" \
+  "${matrix[@]}" --watchdog-seconds 30s
 expect_2 "matrix out is a file" "a-file" matrix --out "$fixtures/a-file" --store "$store" --shard 0/1000
 
 # merge

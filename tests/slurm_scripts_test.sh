@@ -38,6 +38,10 @@ expect_input_error "out not writable" "cannot create the folder" \
   slurm --config "$work/matrix.json" --out "$work/a-file/out"
 expect_input_error "partition with a quote" "#SBATCH" \
   slurm --config "$work/matrix.json" --out "$work/bad" --partition 'a"b'
+expect_input_error "watchdog below 2" "--watchdog: 1: expected a factor of at least 2" \
+  slurm --config "$work/matrix.json" --out "$work/bad" --watchdog 1
+expect_input_error "watchdog-seconds 0" "--watchdog-seconds: 0: expected a number of seconds" \
+  slurm --config "$work/matrix.json" --out "$work/bad" --watchdog-seconds 0
 run slurm --config "$work/matrix.json" --out "$work/bad
 line"
 check "line break in --out: exit 2" [ "$status" -eq 2 ]
@@ -55,6 +59,11 @@ check "slurm plans every cell and both references" \
   stdout_has "$cells cells, $cells to run (0 committed), 2 references to build"
 check "manifest has one line per cell" [ "$(wc -l <"$work/farm/slurm/manifest.txt")" -eq "$cells" ]
 check "line i runs cell i" grep -q -- "--cell 5\$" <(sed -n 6p "$work/farm/slurm/manifest.txt")
+run slurm --config "$work/matrix.json" --out "$work/watched" --store "$work/store" \
+  --watchdog 4 --watchdog-seconds 600
+check "the watchdog options reach every task" \
+  [ "$(grep -c -- "--threads 1 --watchdog '4' --watchdog-seconds '600' --cell " "$work/watched/slurm/manifest.txt")" -eq "$cells" ]
+rm -rf "$work/watched"
 check "cell array is throttled" grep -qx -- "#SBATCH --array=0-7%2" "$work/farm/slurm/cells.sbatch"
 check "reference array" grep -qx -- "#SBATCH --array=0-1%2" "$work/farm/slurm/references.sbatch"
 check "scripts are valid bash" bash -n "$work/farm/slurm/cells.sbatch"

@@ -66,9 +66,10 @@ target_compile_definitions(gibench_fault_main PRIVATE GIBENCH_DEFAULT_SCENES_DIR
 set(fault_binaries ${PROJECT_BINARY_DIR}/faults)
 set(fault_link_checks)
 
-# gibench_add_fault(NAME n SOURCE file LINE text REPLACEMENT text [COUNT n] EXPECT case:gate...)
+# gibench_add_fault(NAME n SOURCE file LINE text REPLACEMENT text [COUNT n] [EXPECT case:gate...])
 #   SOURCE: the production file, relative to the repository. EXPECT: the gates of the default
-#   suite the fault must fail; the ctest test fault_<NAME> runs only their cases.
+#   suite the fault must fail; the ctest test fault_<NAME> runs only their cases. Without
+#   EXPECT only the binary is built, for a test of its own.
 function(gibench_add_fault)
   cmake_parse_arguments(PARSE_ARGV 0 fault "" "NAME;SOURCE;LINE;REPLACEMENT;COUNT" "EXPECT")
   if(NOT fault_COUNT)
@@ -106,10 +107,13 @@ function(gibench_add_fault)
   get_filename_component(member ${fault_SOURCE} NAME)
   set(fault_link_checks ${fault_link_checks} ${map}=${member}.o PARENT_SCOPE)
 
-  add_test(NAME fault_${fault_NAME}
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_check_test.sh
-                   $<TARGET_FILE:${target}> ${fault_EXPECT})
-  set_tests_properties(fault_${fault_NAME} PROPERTIES TIMEOUT 600 LABELS faults)
+  # A fault without EXPECT is not about the gates: its own test uses the binary.
+  if(fault_EXPECT)
+    add_test(NAME fault_${fault_NAME}
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fault_check_test.sh
+                     $<TARGET_FILE:${target}> ${fault_EXPECT})
+    set_tests_properties(fault_${fault_NAME} PROPERTIES TIMEOUT 600 LABELS faults)
+  endif()
 endfunction()
 
 # The shared core (common/): what every algorithm and the reference algorithm read.
@@ -171,6 +175,19 @@ gibench_add_fault(NAME radiosity_hierarchical_form_factor
   REPLACEMENT "  out.with_visibility = static_cast<float>(0.97 * visible / samples);"
   EXPECT radiosity-hierarchical-furnace:image_mean
          radiosity-hierarchical-furnace:block_means)
+
+# A render that never returns, for the test of the matrix watchdog (docs/results-schema.md,
+# "The watchdog"): Whitted's advance spins forever, as a hung Embree query would, and every
+# other algorithm is the production one, so a matrix of path and whitted cells has one cell
+# that hangs and one that completes. This is the only way to hang a cell: nothing in gibench
+# itself can be told to.
+gibench_add_fault(NAME whitted_hangs SOURCE algorithms/whitted/whitted_ray_tracer.cpp
+  LINE "void WhittedRayTracer::advance(Film& film, int passes) {"
+  REPLACEMENT "void WhittedRayTracer::advance(Film& film, int passes) {\n  for (volatile bool hang = true; hang;) {\n  }")
+add_test(NAME matrix_watchdog
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/matrix_watchdog_test.sh $<TARGET_FILE:gibench>
+                 $<TARGET_FILE:gibench_fault_whitted_hangs> ${PROJECT_SOURCE_DIR})
+set_tests_properties(matrix_watchdog PROPERTIES TIMEOUT 120 LABELS watchdog)
 
 add_test(NAME faults_link_maps
          COMMAND ${CMAKE_COMMAND} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_link_maps.cmake
