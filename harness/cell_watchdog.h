@@ -23,17 +23,23 @@ inline constexpr double kDefaultWatchdogFactor = 10.0;
 // A smaller factor would kill cells that the time-budget rule lets run one coarse pass past
 // the budget (harness/time_budget.h).
 inline constexpr double kMinimumWatchdogFactor = 2.0;
-// No deadline from a factor is shorter than this: the cell's untimed work (process start,
-// scene load and BVH build, reading the reference, checkpoint metrics, writing the images)
-// does not shrink with the budget.
+// No deadline from a factor is shorter than this: the cell's untimed work (scene load and BVH
+// build, reading the reference, checkpoint metrics, writing the images) does not shrink with
+// the budget.
 inline constexpr double kWatchdogMinimumSeconds = 2.0;
+// A cell's deadline runs from when the cell process says it has started the cell; until then
+// (for a new cell process, its start: 0.5 s of dynamic loading, docs/performance.md) this
+// bound applies instead, so that a cell process that hangs before it takes the cell is
+// stopped too, and a slow start on a loaded machine does not eat into a cell's deadline.
+inline constexpr double kWatchdogStartSeconds = 30.0;
 // After SIGTERM, the cell's process group has this long to go before SIGKILL.
 inline constexpr double kWatchdogGraceSeconds = 2.0;
 
 struct WatchdogPolicy {
   double factor = 0.0;                // × the cell's budget; 0: no deadline from the budget
   std::optional<double> cap_seconds;  // --watchdog-seconds: no cell runs longer, any budget
-  // With the watchdog on, every computed cell runs in a child process of its own.
+  // With the watchdog on, the computed cells run in a child process (one for many cells; a new
+  // one after a kill or a crash).
   bool enabled() const { return factor > 0.0 || cap_seconds.has_value(); }
 };
 
@@ -61,7 +67,7 @@ struct CellDeadline {
 // The deadline of a cell with `budget`: `factor` × the budget's seconds for a time budget,
 // × the cost `observed` predicts for a sample budget, never under kWatchdogMinimumSeconds;
 // and never over the cap. Nothing when neither applies (a sample budget with no estimate
-// and no cap): the cell still runs in its own process, so a crash is recorded, but nothing
+// and no cap): the cell still runs in the child process, so a crash is recorded, but nothing
 // stops it.
 std::optional<CellDeadline> cell_deadline(const WatchdogPolicy& policy, const Budget& budget,
                                           const std::optional<PassCost>& observed);

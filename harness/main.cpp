@@ -151,12 +151,20 @@ int main(int argc, char** argv) {
       matrix->add_option("--cell", cell_index,
                          "Run only cell INDEX into a prepared --out (one task of gibench slurm)");
   cell_option->excludes(matrix->get_option("--shard"));
+  // Not for people: the watchdog's cell process (docs/results-schema.md, "The watchdog").
+  matrix
+      ->add_flag("--worker", matrix_options.worker,
+                 "Run the cells whose indices arrive on file descriptor 3 (the watchdog's child)")
+      ->group("")
+      ->excludes(cell_option)
+      ->excludes(matrix->get_option("--shard"))
+      ->excludes(matrix->get_option("--resume"));
   std::string watchdog_text, watchdog_seconds_text;
   matrix
       ->add_option("--watchdog", watchdog_text,
-                   "Run each cell in a child process and kill it, recorded as failed, after "
-                   "FACTOR x its budget (default 10; 0 or off: no deadline from the budget; "
-                   "docs/results-schema.md)")
+                   "Run the cells in a child process and kill a cell, recorded as failed, "
+                   "after FACTOR x its budget (default 10; 0 or off: no deadline from the "
+                   "budget; docs/results-schema.md)")
       ->type_name("FACTOR");
   matrix
       ->add_option("--watchdog-seconds", watchdog_seconds_text,

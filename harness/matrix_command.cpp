@@ -28,15 +28,16 @@ bool write_matrix_report(const std::filesystem::path& out) {
 int matrix_command(const std::optional<std::filesystem::path>& config_file,
                    const std::filesystem::path& scenes_folder, const MatrixOptions& options) {
   // Resuming, or running one cell, without --config works on the folder's own run, whatever
-  // configuration it was (its scene paths were resolved when it started). The watchdog runs
-  // its cells that way (docs/results-schema.md, "The watchdog").
+  // configuration it was (its scene paths were resolved when it started). The watchdog's
+  // cell process runs that way (docs/results-schema.md, "The watchdog").
   const std::filesystem::path saved = options.out / "matrix-config.json";
-  const bool folder_run = options.resume || options.cell_index.has_value();
+  const bool folder_run = options.resume || options.cell_index.has_value() || options.worker;
   const MatrixConfig config = config_file ? load_matrix_config(*config_file)
                               : folder_run && std::filesystem::exists(saved)
                                   ? parse_matrix_config(load_json_file(saved), saved.string(), "")
                                   : default_matrix_config(scenes_folder);
   const MatrixSummary summary = run_matrix(config, options);
+  if (options.worker) return 0;  // its cells' records say how they went
   if (options.cell_index) {
     std::printf("matrix %s: cell %zu %s -> %s\n", config.name.c_str(), *options.cell_index,
                 summary.cells_computed == 0 ? "was already committed"

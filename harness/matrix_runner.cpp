@@ -7,10 +7,13 @@
 #include <tbb/version.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <sstream>
+#include <stdexcept>
 
 #include "algorithms/registry.h"
 #include "common/accel.h"
@@ -344,17 +347,6 @@ std::optional<json> committed_cell(const fs::path& out, const CellSpec& cell) {
   return record;
 }
 
-// The last line a cell's process printed (for a failure's reason), shortened.
-std::string last_output_line(const fs::path& log) {
-  std::ifstream in(log);
-  std::string line, last;
-  while (std::getline(in, line))
-    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
-  constexpr size_t kLongest = 300;
-  if (last.size() > kLongest) last = last.substr(0, kLongest) + "...";
-  return last;
-}
-
 // What the finished ok cells of `cell`'s scene and variant cost per pass: the estimate behind
 // a sample-budget cell's deadline (harness/cell_watchdog.h).
 std::optional<PassCost> finished_pass_cost(const fs::path& out, const std::vector<CellSpec>& all,
@@ -371,76 +363,260 @@ struct SupervisedCell {
   bool committed_by_child = false;  // the child wrote cell.json itself
 };
 
-// Runs `cell` as `gibench matrix --cell I` in a child process under the watchdog
-// (docs/results-schema.md, "The watchdog"). The child measures and records the cell exactly
-// as an in-process run does, so its process start is not part of any measured time. When it
-// hangs past its deadline or dies without committing a cell.json, the record says so here.
-SupervisedCell run_cell_in_child(const MatrixRun& run, const MatrixConfig& config,
-                                 const MatrixOptions& options, const std::vector<CellSpec>& all,
-                                 const CellSpec& cell) {
-  const fs::path folder = options.out / "cells" / cell.id;
-  fs::create_directories(folder);
-  // A failed record from an earlier attempt must not pass for this attempt's result.
-  std::error_code ignored;
-  fs::remove(cell_file(options.out, cell), ignored);
-  const std::optional<CellDeadline> deadline = cell_deadline(
-      options.watchdog, config.budgets[cell.budget], finished_pass_cost(options.out, all, cell));
-  // The same binary (a fault-injection build runs its own faulty copy), with the watchdog
-  // off in the child: it is the cell's process, not another supervisor.
-  const std::vector<std::string> argv = {"/proc/self/exe", "matrix",
-                                         "--out",          fs::absolute(options.out).string(),
-                                         "--store",        fs::absolute(options.store).string(),
-                                         "--threads",      std::to_string(options.threads),
-                                         "--cell",         std::to_string(cell.index),
-                                         "--watchdog",     "0"};
-  // Made now: its load average is the one at the cell's start.
-  json header = run.cell_header(cell);
-  const fs::path log = folder / "process.log";
-  const std::string log_name = "cells/" + cell.id + "/process.log";
-  const ChildOutcome outcome = run_child_process(
-      argv, log, deadline ? std::optional(deadline->seconds) : std::nullopt, kWatchdogGraceSeconds);
+// The bytes of `file` from `offset` on: the part of a cell process's log written while it ran
+// one cell.
+std::string file_tail(const fs::path& file, std::uintmax_t offset) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) return {};
+  in.seekg(static_cast<std::streamoff>(offset));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
 
-  SupervisedCell result;
-  std::optional<json> record = read_json_file(cell_file(options.out, cell));
-  if (record && record->is_object() && record->contains("status")) {
-    // Committed by the child. Even if the watchdog fired as the child was exiting, the
-    // record was complete and measured: it stands.
-    result.record = std::move(*record);
-    result.committed_by_child = true;
-    if (result.record["status"] != "failed") fs::remove(log, ignored);
-    return result;
-  }
-  auto failed = [&](const std::string& reason) {
-    header["status"] = "failed";
-    header["reason"] = reason;
-    return header;
-  };
-  const std::string last_line = last_output_line(log);
-  const std::string said = last_line.empty() ? "" : "; its last output: " + last_line;
-  switch (outcome.kind) {
-    case ChildOutcome::Kind::TimedOut:
-      result.record = failed(watchdog_reason(*deadline, outcome.seconds));
-      result.record["watchdog"] = {{"deadline_seconds", deadline->seconds},
-                                   {"rule", deadline->rule},
-                                   {"killed_after_seconds", outcome.seconds},
-                                   {"signal", describe_signal(outcome.signal)}};
-      break;
-    case ChildOutcome::Kind::Signaled:
+// The last nonblank line of `text` (for a failure's reason), shortened.
+std::string last_output_line(const std::string& text) {
+  std::istringstream in(text);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (line.find_first_not_of(" \t\r") != std::string::npos) last = line;
+  constexpr size_t kLongest = 300;
+  if (last.size() > kLongest) last = last.substr(0, kLongest) + "...";
+  return last;
+}
+
+// Runs the computed cells of a run under the watchdog (docs/results-schema.md, "The
+// watchdog") in one long-lived child process, `gibench matrix --worker`, so that the process
+// start (0.5 s of loading shared libraries, docs/performance.md) is paid once per run rather
+// than once per cell. The cells go to the child one at a time, each with its own deadline;
+// the child measures and records each exactly as an in-process run does. When one hangs past
+// its deadline or the child dies before committing it, the record says so here, and the next
+// cell gets a new child.
+class CellSupervisor {
+ public:
+  CellSupervisor(const MatrixRun& run, const MatrixConfig& config, const MatrixOptions& options,
+                 const std::vector<CellSpec>& all)
+      : run_(run), config_(config), options_(options), all_(all) {}
+  CellSupervisor(const CellSupervisor&) = delete;
+  CellSupervisor& operator=(const CellSupervisor&) = delete;
+  // A child left by an exception is killed with its group (~ChildProcess).
+  ~CellSupervisor() { remove_worker_log(); }
+
+  SupervisedCell run(const CellSpec& cell) {
+    const fs::path folder = options_.out / "cells" / cell.id;
+    fs::create_directories(folder);
+    // A failed record or log from an earlier attempt must not pass for this attempt's.
+    std::error_code ignored;
+    fs::remove(cell_file(options_.out, cell), ignored);
+    const fs::path log = folder / "process.log";
+    fs::remove(log, ignored);
+    const std::optional<CellDeadline> deadline =
+        cell_deadline(options_.watchdog, config_.budgets[cell.budget],
+                      finished_pass_cost(options_.out, all_, cell));
+    // Made now: its load average is the one at the cell's start.
+    json header = run_.cell_header(cell);
+
+    // A child that died while it waited for work (nothing of a cell was running) is replaced
+    // without a record; the one that dies running this cell is this cell's failure.
+    if (worker_ && !worker_->running()) {
+      worker_->kill_group(kWatchdogGraceSeconds);
+      std::fprintf(stderr, "gibench: the cell process ended between cells (%s); starting another\n",
+                   describe_end(worker_->exit_status()).c_str());
+      end_worker();
+    }
+    if (!worker_) start_worker(cell);
+    std::error_code no_size;
+    std::uintmax_t log_offset = fs::file_size(worker_log_, no_size);
+    if (no_size) log_offset = 0;
+    worker_->send_line(std::to_string(cell.index));
+    // Until the child says it has started the cell, it has kWatchdogStartSeconds to do so;
+    // from then on the cell's deadline runs (harness/cell_watchdog.h).
+    const CellDeadline start_bound = {
+        kWatchdogStartSeconds,
+        fmt::format("{:g} s for the cell process to start the cell", kWatchdogStartSeconds)};
+    const std::string started = "started " + std::to_string(cell.index);
+    const std::string done = "done " + std::to_string(cell.index);
+    bool has_started = false;
+    Stopwatch stopwatch;  // from the handover, then from "started"
+    ChildProcess::Event event;
+    do {
+      std::optional<double> left;
+      if (!has_started)
+        left = start_bound.seconds - stopwatch.seconds();
+      else if (deadline)
+        left = deadline->seconds - stopwatch.seconds();
+      event = worker_->next(left);
+      if (!has_started && event.kind == ChildProcess::Event::Kind::Line && event.line == started) {
+        has_started = true;
+        stopwatch.restart();
+      }
+    } while (event.kind == ChildProcess::Event::Kind::Line && event.line != done);
+    int signal_sent = 0;
+    if (event.kind == ChildProcess::Event::Kind::TimedOut)
+      signal_sent = worker_->kill_group(kWatchdogGraceSeconds);
+    const double seconds = stopwatch.seconds();
+    const std::string output = file_tail(worker_log_, log_offset);
+    const bool child_goes_on = event.kind == ChildProcess::Event::Kind::Line;
+    const ChildExit exit = child_goes_on ? ChildExit{} : worker_->exit_status();
+    if (!child_goes_on) end_worker();
+
+    SupervisedCell result;
+    std::optional<json> record = read_json_file(cell_file(options_.out, cell));
+    if (record && record->is_object() && record->contains("status")) {
+      // Committed by the child. Even if the watchdog fired as the child was reporting it, the
+      // record was complete and measured: it stands.
+      result.record = std::move(*record);
+      result.committed_by_child = true;
+      if (result.record["status"] == "failed") write_text_file_atomically(log, output);
+      return result;
+    }
+    auto failed = [&](const std::string& reason) {
+      header["status"] = "failed";
+      header["reason"] = reason;
+      return header;
+    };
+    const std::string last_line = last_output_line(output);
+    const std::string said = last_line.empty() ? "" : "; its last output: " + last_line;
+    if (event.kind == ChildProcess::Event::Kind::TimedOut) {
+      // Once started, only a cell with a deadline can time out.
+      const CellDeadline& missed = has_started ? *deadline : start_bound;
+      result.record = failed(watchdog_reason(missed, seconds));
+      result.record["watchdog"] = {{"deadline_seconds", missed.seconds},
+                                   {"rule", missed.rule},
+                                   {"killed_after_seconds", seconds},
+                                   {"signal", describe_signal(signal_sent)}};
+    } else if (child_goes_on) {
+      // It said "done" without a valid cell.json: the record was lost (the folder's disk).
+      result.record = failed(fmt::format(
+          "the cell's process reported the cell committed, but its cell.json cannot be read{}",
+          said));
+    } else if (exit.signaled) {
       result.record =
           failed(fmt::format("crashed: the cell's process was killed by {} after {:.1f} s{}",
-                             describe_signal(outcome.signal), outcome.seconds, said));
-      result.record["process"] = {{"signal", describe_signal(outcome.signal)}};
-      break;
-    case ChildOutcome::Kind::Exited:
+                             describe_signal(exit.signal), seconds, said));
+      result.record["process"] = {{"signal", describe_signal(exit.signal)}};
+    } else {
       result.record =
           failed(fmt::format("crashed: the cell's process exited with code {} after {:.1f} s "
                              "without recording the cell{}",
-                             outcome.exit_code, outcome.seconds, said));
-      result.record["process"] = {{"exit_code", outcome.exit_code}};
-      break;
+                             exit.exit_code, seconds, said));
+      result.record["process"] = {{"exit_code", exit.exit_code}};
+    }
+    write_text_file_atomically(log, output);
+    result.record["process_log"] = "cells/" + cell.id + "/process.log";
+    return result;
   }
-  result.record["process_log"] = log_name;
-  return result;
+
+  // The end of the run: the child reads end-of-file and exits.
+  void finish() {
+    if (!worker_) return;
+    worker_->finish(kWatchdogGraceSeconds);
+    const ChildExit& exit = worker_->exit_status();
+    if (exit.signaled || exit.exit_code != 0)
+      std::fprintf(stderr, "gibench: the cell process ended with %s after its last cell\n",
+                   describe_end(exit).c_str());
+    end_worker();
+  }
+
+ private:
+  static std::string describe_end(const ChildExit& exit) {
+    return exit.signaled ? describe_signal(exit.signal)
+                         : fmt::format("exit code {}", exit.exit_code);
+  }
+
+  void start_worker(const CellSpec& first) {
+    // The same binary (a fault-injection build runs its own faulty copy), with the watchdog
+    // off in the child: it is the cells' process, not another supervisor.
+    const std::vector<std::string> argv = {"/proc/self/exe", "matrix",
+                                           "--out",          fs::absolute(options_.out).string(),
+                                           "--store",        fs::absolute(options_.store).string(),
+                                           "--threads",      std::to_string(options_.threads),
+                                           "--watchdog",     "0",
+                                           "--worker"};
+    // The whole log of the child, of which each failed cell keeps its own part. It lives in
+    // the folder of the child's first cell, which no other supervisor runs at the same time
+    // (a Slurm task owns its cell, docs/distributed.md); a leading dot keeps it out of a merge.
+    worker_log_ = options_.out / "cells" / first.id / ".worker.log";
+    worker_ = std::make_unique<ChildProcess>(argv, worker_log_);
+  }
+
+  void end_worker() {
+    worker_.reset();
+    remove_worker_log();
+  }
+
+  void remove_worker_log() {
+    if (worker_log_.empty()) return;
+    std::error_code ignored;
+    fs::remove(worker_log_, ignored);
+    worker_log_.clear();
+  }
+
+  const MatrixRun& run_;
+  const MatrixConfig& config_;
+  const MatrixOptions& options_;
+  const std::vector<CellSpec>& all_;
+  std::unique_ptr<ChildProcess> worker_;
+  fs::path worker_log_;
+};
+
+// One line from `fd`, without its newline; nothing at end-of-file.
+std::optional<std::string> read_line(int fd, std::string& buffer) {
+  while (true) {
+    const size_t end = buffer.find('\n');
+    if (end != std::string::npos) {
+      std::string line = buffer.substr(0, end);
+      buffer.erase(0, end + 1);
+      return line;
+    }
+    char chunk[256];
+    const ssize_t n = ::read(fd, chunk, sizeof chunk);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return std::nullopt;
+    buffer.append(chunk, static_cast<size_t>(n));
+  }
+}
+
+void write_line(int fd, const std::string& line) {
+  const std::string text = line + "\n";
+  size_t written = 0;
+  while (written < text.size()) {
+    const ssize_t n = ::write(fd, text.data() + written, text.size() - written);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error("cannot report to the supervising gibench process");
+    written += static_cast<size_t>(n);
+  }
+}
+
+// The child of CellSupervisor: takes cell indices on kChildSocketFd, one a line, and for each
+// says "started I", runs and commits the cell (cell.json written atomically, last), and says
+// "done I". Ends at end-of-file. Scenes are loaded as their first cell comes, and kept for the
+// scene's later cells, as in an in-process run.
+void run_matrix_worker(const MatrixConfig& config, const MatrixOptions& options) {
+  const std::vector<CellSpec> all = enumerate_cells(config);
+  MatrixRun run(config, options);
+  // Whatever a cell prints reaches the log before its "done", so that it is in that cell's
+  // part of the log.
+  std::setvbuf(stdout, nullptr, _IOLBF, 0);
+  std::string buffer;
+  while (const std::optional<std::string> line = read_line(kChildSocketFd, buffer)) {
+    size_t index = 0;
+    char extra = 0;
+    if (std::sscanf(line->c_str(), "%zu%c", &index, &extra) != 1 || index >= all.size())
+      throw std::runtime_error("the supervisor sent '" + *line + "', which is not a cell index");
+    const CellSpec& cell = all[index];
+    write_line(kChildSocketFd, "started " + std::to_string(index));
+    std::fprintf(stderr, "gibench matrix --worker: cell %zu, %s\n", index, cell.id.c_str());
+    run.load_scenes({cell});
+    json result;
+    if (std::optional<json> record = run.record_without_render(cell))
+      result = std::move(*record);
+    else
+      result = run.run_cell(cell);
+    write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
+    std::fflush(stdout);
+    write_line(kChildSocketFd, "done " + std::to_string(index));
+  }
 }
 
 // results.json from the cell files present in `out`, for the cells in `cells`. The
@@ -515,7 +691,7 @@ std::vector<CellSpec> uncommitted_cells(const MatrixConfig& config, const fs::pa
 
 MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options) {
   const bool single_cell = options.cell_index.has_value();
-  if (single_cell) {
+  if (single_cell || options.worker) {
     // Tasks of one distributed run share the folder: the configuration was written once
     // before they started, and rewriting it here would race with the other tasks.
     const auto saved = read_json_file(options.out / "matrix-config.json");
@@ -526,6 +702,10 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     if (*saved != config.source)
       throw InputError("--out", options.out.string(),
                        "holds a run of a different configuration; --cell needs the same one");
+  }
+  if (options.worker) {
+    run_matrix_worker(config, options);
+    return {};
   }
 
   const std::vector<CellSpec> all = enumerate_cells(config);
@@ -546,6 +726,8 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
 
   MatrixSummary summary;
   summary.cells_in_run = mine.size();
+  std::optional<CellSupervisor> supervisor;
+  if (options.watchdog.enabled()) supervisor.emplace(run, config, options, all);
   const bool terminal = isatty(fileno(stderr));
   const Stopwatch stopwatch;
   size_t done = 0, computed_now = 0;
@@ -569,8 +751,8 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     bool committed_by_child = false;
     if (std::optional<json> record = run.record_without_render(cell)) {
       result = std::move(*record);
-    } else if (options.watchdog.enabled()) {
-      SupervisedCell supervised = run_cell_in_child(run, config, options, all, cell);
+    } else if (supervisor) {
+      SupervisedCell supervised = supervisor->run(cell);
       result = std::move(supervised.record);
       committed_by_child = supervised.committed_by_child;
     } else {
@@ -589,6 +771,7 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
                    result["reason"].get<std::string>().c_str());
     if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::AfterCell);
   }
+  if (supervisor) supervisor->finish();
   if (terminal) std::fprintf(stderr, "\n");
   if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::Final);
   return summary;

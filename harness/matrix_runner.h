@@ -7,7 +7,8 @@
 //   results.json                every finished cell + derived rankings (docs/results-schema.md)
 //   cells/<id>/cell.json        one cell: status, timings, checkpoints with metrics
 //   cells/<id>/image.exr, .png  the cell's final image (linear EXR, sRGB preview)
-//   cells/<id>/process.log      with the watchdog, what a failed cell's process printed
+//   cells/<id>/process.log      with the watchdog, what the cell process printed while it
+//                               ran a failed cell
 #pragma once
 
 #include <filesystem>
@@ -29,10 +30,15 @@ struct MatrixOptions {
   // folder must already hold the same matrix-config.json, a cell with a valid cell.json is
   // skipped, and results.json is left to the merge step, since many tasks share the folder.
   std::optional<size_t> cell_index;
-  // When enabled, each computed cell runs as `gibench matrix --cell I` in a child process
-  // with a deadline, and a cell that hangs or crashes there is recorded as failed
-  // (harness/cell_watchdog.h). Off here; the command line turns it on by default.
+  // When enabled, the computed cells run in a child process, `gibench matrix --worker`, one
+  // after another, each with a deadline; a cell that hangs or crashes there is recorded as
+  // failed and a new child goes on with the next (harness/cell_watchdog.h). Off here; the
+  // command line turns it on by default.
   WatchdogPolicy watchdog;
+  // Be that child: run the cells whose indices arrive on file descriptor 3, in the folder's
+  // prepared run, reporting on the same descriptor (docs/results-schema.md, "The watchdog").
+  // Like --cell, it leaves results.json to its supervisor.
+  bool worker = false;
 };
 
 struct MatrixSummary {

@@ -1,5 +1,5 @@
 // The matrix watchdog's policy (which deadline a cell gets, how the options are read) and the
-// child process it runs cells in (deadline, kill, crash): harness/cell_watchdog.h and
+// child process it runs cells in (requests and answers, kill, crash): harness/cell_watchdog.h and
 // harness/child_process.h. The end-to-end run with a hanging cell is
 // tests/matrix_watchdog_test.sh.
 #include <gtest/gtest.h>
@@ -113,38 +113,67 @@ class ChildProcessTest : public ::testing::Test {
     text << in.rdbuf();
     return text.str();
   }
+  // The next event within `seconds`, which must be a line.
+  static std::string next_line(ChildProcess& child, double seconds = 10.0) {
+    const ChildProcess::Event event = child.next(seconds);
+    EXPECT_EQ(event.kind, ChildProcess::Event::Kind::Line);
+    return event.line;
+  }
   fs::path log_;
 };
 
-TEST_F(ChildProcessTest, ReportsTheExitCodeAndKeepsTheOutput) {
-  const ChildOutcome outcome =
-      run_child_process({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, log_, 10.0, 1.0);
-  EXPECT_EQ(outcome.kind, ChildOutcome::Kind::Exited);
-  EXPECT_EQ(outcome.exit_code, 3);
+// A shell that answers each line on descriptor 3 as the matrix's cell process does.
+const std::string kEchoWorker =
+    "while read -r line <&3; do echo \"started $line\" >&3; echo \"log $line\"; "
+    "echo \"done $line\" >&3; done; echo bye";
+
+TEST_F(ChildProcessTest, TakesRequestsAndAnswersOverDescriptor3) {
+  ChildProcess child({"/bin/sh", "-c", kEchoWorker}, log_);
+  for (const std::string request : {"0", "7", "12"}) {
+    ASSERT_TRUE(child.send_line(request));
+    EXPECT_EQ(next_line(child), "started " + request);
+    EXPECT_EQ(next_line(child), "done " + request);
+  }
+  EXPECT_TRUE(child.running());
+  // Nothing more comes until it is asked.
+  EXPECT_EQ(child.next(0.05).kind, ChildProcess::Event::Kind::TimedOut);
+  child.finish(5.0);
+  EXPECT_FALSE(child.running());
+  EXPECT_FALSE(child.exit_status().signaled);
+  EXPECT_EQ(child.exit_status().exit_code, 0);
+  EXPECT_EQ(log_text(), "log 0\nlog 7\nlog 12\nbye\n");
+}
+
+TEST_F(ChildProcessTest, ReportsTheExitCodeAfterTheLastLines) {
+  ChildProcess child({"/bin/sh", "-c", "echo out; echo err >&2; echo last >&3; exit 3"}, log_);
+  EXPECT_EQ(next_line(child), "last");
+  EXPECT_EQ(child.next(10.0).kind, ChildProcess::Event::Kind::Ended);
+  EXPECT_FALSE(child.exit_status().signaled);
+  EXPECT_EQ(child.exit_status().exit_code, 3);
   EXPECT_EQ(log_text(), "out\nerr\n");
+  // A request to a child that has ended fails, and does not end this process with SIGPIPE.
+  EXPECT_FALSE(child.send_line("0"));
 }
 
 TEST_F(ChildProcessTest, ReportsTheSignalOfACrash) {
-  const ChildOutcome outcome =
-      run_child_process({"/bin/sh", "-c", "kill -SEGV $$"}, log_, 10.0, 1.0);
-  EXPECT_EQ(outcome.kind, ChildOutcome::Kind::Signaled);
-  EXPECT_EQ(outcome.signal, SIGSEGV);
+  ChildProcess child({"/bin/sh", "-c", "read -r line <&3; kill -SEGV $$"}, log_);
+  ASSERT_TRUE(child.send_line("0"));
+  EXPECT_EQ(child.next(10.0).kind, ChildProcess::Event::Kind::Ended);
+  EXPECT_TRUE(child.exit_status().signaled);
+  EXPECT_EQ(child.exit_status().signal, SIGSEGV);
   EXPECT_EQ(describe_signal(SIGSEGV), "SIGSEGV (Segmentation fault)");
 }
 
-TEST_F(ChildProcessTest, KillsTheWholeGroupAtTheDeadline) {
+TEST_F(ChildProcessTest, KillsTheWholeGroup) {
   // The shell's own child (sleep) is in the group too, and must go with it.
   const Stopwatch stopwatch;
-  const ChildOutcome outcome = run_child_process(
-      {"/bin/sh", "-c", "sleep 30 & echo $! > " + log_.string() + ".pid; wait"}, log_, 0.3, 1.0);
-  EXPECT_EQ(outcome.kind, ChildOutcome::Kind::TimedOut);
-  EXPECT_EQ(outcome.signal, SIGTERM);
-  EXPECT_GE(outcome.seconds, 0.3);
+  ChildProcess child({"/bin/sh", "-c", "sleep 30 & echo $! >&3; wait"}, log_);
+  const std::string sleeper_text = next_line(child);
+  EXPECT_EQ(child.next(0.3).kind, ChildProcess::Event::Kind::TimedOut);
+  EXPECT_EQ(child.kill_group(1.0), SIGTERM);
+  EXPECT_FALSE(child.running());
   EXPECT_LT(stopwatch.seconds(), 5.0);
-  std::ifstream pid_file(log_.string() + ".pid");
-  pid_t sleeper = 0;
-  ASSERT_TRUE(pid_file >> sleeper);
-  fs::remove(log_.string() + ".pid");
+  const pid_t sleeper = static_cast<pid_t>(std::stol(sleeper_text));
   // Killed by SIGTERM with the group; it is not our child, so it may linger a moment as a
   // zombie until init reaps it.
   bool gone = false;
@@ -158,17 +187,28 @@ TEST_F(ChildProcessTest, KillsTheWholeGroupAtTheDeadline) {
 }
 
 TEST_F(ChildProcessTest, EscalatesToSigkillWhenSigtermIsIgnored) {
-  const ChildOutcome outcome =
-      run_child_process({"/bin/sh", "-c", "trap '' TERM; while :; do :; done"}, log_, 0.2, 0.3);
-  EXPECT_EQ(outcome.kind, ChildOutcome::Kind::TimedOut);
-  EXPECT_EQ(outcome.signal, SIGKILL);
-  EXPECT_LT(outcome.seconds, 3.0);
+  const Stopwatch stopwatch;
+  ChildProcess child({"/bin/sh", "-c", "trap '' TERM; echo ready >&3; while :; do :; done"}, log_);
+  EXPECT_EQ(next_line(child), "ready");
+  EXPECT_EQ(child.kill_group(0.3), SIGKILL);
+  EXPECT_TRUE(child.exit_status().signaled);
+  EXPECT_EQ(child.exit_status().signal, SIGKILL);
+  EXPECT_LT(stopwatch.seconds(), 3.0);
+}
+
+TEST_F(ChildProcessTest, FinishKillsAChildThatDoesNotExitAtEndOfFile) {
+  ChildProcess child({"/bin/sh", "-c", "echo ready >&3; while :; do :; done"}, log_);
+  EXPECT_EQ(next_line(child), "ready");
+  const Stopwatch stopwatch;
+  child.finish(0.2);
+  EXPECT_TRUE(child.exit_status().signaled);
+  EXPECT_LT(stopwatch.seconds(), 3.0);
 }
 
 TEST_F(ChildProcessTest, AProgramThatCannotRunExits127) {
-  const ChildOutcome outcome = run_child_process({"/no/such/program"}, log_, 10.0, 1.0);
-  EXPECT_EQ(outcome.kind, ChildOutcome::Kind::Exited);
-  EXPECT_EQ(outcome.exit_code, 127);
+  ChildProcess child({"/no/such/program"}, log_);
+  EXPECT_EQ(child.next(10.0).kind, ChildProcess::Event::Kind::Ended);
+  EXPECT_EQ(child.exit_status().exit_code, 127);
   EXPECT_NE(log_text().find("cannot execute"), std::string::npos);
 }
 
