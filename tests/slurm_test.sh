@@ -241,8 +241,9 @@ state=$(wait_for_job "$(job_id "$out/slurm/jobs.json" merge)")
 compare || fail "the re-submitted run differs from the local run"
 
 # A task cancelled mid-cell (what preemption or a time limit does) commits nothing: the cell
-# has no cell.json, the merge job still runs and says the results are incomplete, and the next
-# plan lists the cell as missing. The reference is the one stored above, so no reference job.
+# has no cell.json, the merge job still runs, writes results that say they are incomplete and
+# ends FAILED (merge exits 1 when cells are missing), and the next plan lists the cell as
+# missing. The reference is the one stored above, so no reference job.
 cat >"$work/long.json" <<JSON
 {"format": 1, "name": "slurm-cancel", "scenes": ["$scenes/furnace.json"],
  "resolution": [16, 16], "algorithms": [{"name": "path"}],
@@ -260,7 +261,9 @@ done
 sleep 1
 scancel "$long_cells"
 state=$(wait_for_job "$(job_id "$work/long/slurm/jobs.json" merge)")
-[ "$state" = "JobState=COMPLETED" ] || fail "merge after a cancelled cell ended $state"
+[ "$state" = "JobState=FAILED" ] || fail "merge after a cancelled cell ended $state"
+grep -q "1 cell is missing" "$work/long/slurm/logs/"merge-*.out ||
+  fail "the merge log does not say a cell is missing"
 [ -z "$(find "$work/long/cells" -name cell.json 2>/dev/null)" ] || fail "a cancelled task left a cell.json"
 python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert not r['complete'] and r['cells_finished'] == 0" \
   "$work/long/results.json" || fail "results of a cancelled run should say incomplete"
@@ -269,7 +272,8 @@ python3 -c "import json,sys; r=json.load(open(sys.argv[1])); assert not r['compl
 grep -q "1 cells, 1 to run (0 committed)" "$work/long2.log" || fail "the cancelled cell is not planned again"
 
 # Submitted by hand with submit.sh, and a reference task fails: the cells that depend on it
-# are cancelled rather than left pending, and the merge job still runs.
+# are cancelled rather than left pending, and the merge job still runs (and fails: every cell
+# is missing).
 sed 's/"samples": 32}/"samples": 8}/' "$work/long.json" >"$work/broken-ref.json"
 "$gibench" slurm --config "$work/broken-ref.json" --out "$work/broken" --store "$work/store" \
   >"$work/broken.log" 2>&1 || fail "writing the scripts failed: $(cat "$work/broken.log")"
@@ -281,7 +285,8 @@ read -r broken_refs broken_cells broken_merge < <(sed -n \
   "$work/broken-submit.log")
 [ -n "$broken_merge" ] || fail "submit.sh printed no job ids: $(cat "$work/broken-submit.log")"
 state=$(wait_for_job "$broken_merge")
-[ "$state" = "JobState=COMPLETED" ] || fail "merge after a failed reference ended $state"
+[ "$state" = "JobState=FAILED" ] || fail "merge after a failed reference ended $state"
+[ -s "$work/broken/results.json" ] || fail "the merge after a failed reference wrote no results"
 [ "$(wait_for_job "$broken_refs")" = "JobState=FAILED" ] || fail "the reference job did not fail"
 [ "$(wait_for_job "$broken_cells")" = "JobState=CANCELLED" ] || fail "the cells were not cancelled"
 
