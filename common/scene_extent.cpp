@@ -2,45 +2,34 @@
 
 #include <fmt/format.h>
 
-#include <limits>
-
 #include "common/input_error.h"
+#include "common/render_frame.h"
 
 namespace gibench {
 
 namespace {
 
-struct Box {
-  vec3 lower{std::numeric_limits<float>::max()};
-  vec3 upper{-std::numeric_limits<float>::max()};
-  void add(const vec3& p) {
-    lower = glm::min(lower, p);
-    upper = glm::max(upper, p);
-  }
-  bool empty() const { return lower.x > upper.x; }
-};
-
-Box shape_bounds(const Shape& shape) {
-  Box box;
+// The bounds in double (render_frame.h's box): the corners of a float shape are exact there.
+WorldBounds shape_bounds(const Shape& shape) {
+  WorldBounds box;
   if (shape.kind == ShapeKind::Sphere) {
-    box.add(shape.sphere.center - vec3(shape.sphere.radius));
-    box.add(shape.sphere.center + vec3(shape.sphere.radius));
+    box.add(dvec3(shape.sphere.center), shape.sphere.radius);
   } else if (shape.kind == ShapeKind::Torus) {
-    const float outer = shape.torus.major_radius + shape.torus.minor_radius;
-    box.add(shape.torus.center - vec3(outer));
-    box.add(shape.torus.center + vec3(outer));
+    box.add(dvec3(shape.torus.center),
+            double(shape.torus.major_radius) + double(shape.torus.minor_radius));
   } else {
-    for (const vec3& p : shape.mesh.positions) box.add(p);
+    for (const vec3& p : shape.mesh.positions) box.add(dvec3(p));
   }
   return box;
 }
 
 // The largest |coordinate| of the box's corners after `to_world` (affine).
-float farthest_coordinate(const Box& box, const mat4& to_world) {
+float farthest_coordinate(const WorldBounds& box, const mat4& to_world) {
   float farthest = 0.0f;
   for (int corner = 0; corner < 8; ++corner) {
-    const vec3 p((corner & 1) ? box.upper.x : box.lower.x, (corner & 2) ? box.upper.y : box.lower.y,
-                 (corner & 4) ? box.upper.z : box.lower.z);
+    const vec3 p(dvec3((corner & 1) ? box.upper.x : box.lower.x,
+                       (corner & 2) ? box.upper.y : box.lower.y,
+                       (corner & 4) ? box.upper.z : box.lower.z));
     farthest = std::max(farthest, max_component(glm::abs(vec3(to_world * vec4(p, 1.0f)))));
   }
   return farthest;
@@ -66,12 +55,12 @@ void check_scene_extent(const Scene& scene, const std::string& file) {
   };
   refuse(max_component(glm::abs(scene.camera.position)), "camera.position", "the camera");
   for (const Shape& shape : scene.shapes) {
-    const Box box = shape_bounds(shape);
+    const WorldBounds box = shape_bounds(shape);
     if (!box.empty()) refuse(farthest_coordinate(box, mat4(1.0f)), shape.json_path, "this shape");
   }
   for (const Instance& instance : scene.instances) {
     for (const Shape& shape : scene.prototypes[instance.prototype].shapes) {
-      const Box box = shape_bounds(shape);
+      const WorldBounds box = shape_bounds(shape);
       if (!box.empty())
         refuse(farthest_coordinate(box, instance.object_to_world), instance.json_path,
                "the placed " + shape.json_path);
