@@ -102,4 +102,6 @@ add_test(NAME pin_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/pin_cli_test.sh
 set_tests_properties(pin_cli PROPERTIES TIMEOUT 300)
 add_test(NAME committed_pins_verify COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/committed_pins_verify.sh
          $<TARGET_FILE:gibench> $<TARGET_FILE:pin_scale> ${PROJECT_SOURCE_DIR})
-set_tests_properties(committed_pins_verify PROPERTIES TIMEOUT 300)
+# Labelled `statistical_power`: it renders many samples through code the other tests already
+# cover, so the sanitizer run (scripts/test.sh) leaves it to the Release run.
+set_tests_properties(committed_pins_verify PROPERTIES TIMEOUT 300 LABELS statistical_power)
