@@ -1,6 +1,10 @@
 # gibench_algorithms: every light-transport algorithm plus the registry table that names them.
 add_library(gibench_algorithms STATIC
   registry.cpp
+  bdpt/bidirectional_path_tracer.cpp
+  bdpt/connection.cpp
+  bdpt/mis_weight.cpp
+  bdpt/subpath_sampler.cpp
   path/diffuse_vertices_x4.cpp
   path/path_tracer.cpp
   radiosity/coincident_surfaces.cpp

@@ -1,5 +1,6 @@
 #include "algorithms/registry.h"
 
+#include "algorithms/bdpt/bidirectional_path_tracer.h"
 #include "algorithms/path/path_tracer.h"
 #include "algorithms/photon/photon_mapper.h"
 #include "algorithms/photon/sppm.h"
@@ -24,6 +25,7 @@ const std::vector<AlgorithmEntry>& algorithm_table() {
       {&Radiosity::info, &make<Radiosity>},
       {&PhotonMapper::info, &make<PhotonMapper>},
       {&StochasticProgressivePhotonMapper::info, &make<StochasticProgressivePhotonMapper>},
+      {&BidirectionalPathTracer::info, &make<BidirectionalPathTracer>},
   };
   return table;
 }

@@ -10,6 +10,7 @@ add_library(gibench_common STATIC
   film_z_test.cpp
   image_io.cpp
   json_reader.cpp
+  light_emission.cpp
   lights.cpp
   metrics.cpp
   nearest_name.cpp
@@ -22,6 +23,7 @@ add_library(gibench_common STATIC
   scene_loader.cpp
   settings.cpp
   sphere_geometry.cpp
+  splat_pass.cpp
   torus_geometry.cpp
   statistics.cpp
   tile_renderer.cpp

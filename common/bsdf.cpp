@@ -30,6 +30,14 @@ bool refract(const vec3& wo, const vec3& n, float eta, vec3& wt) {
   return true;
 }
 
+float adjoint_shading_factor(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
+  const float numerator =
+      std::fabs(glm::dot(wo, hit.shading_normal)) * std::fabs(glm::dot(wi, hit.geometric_normal));
+  const float denominator =
+      std::fabs(glm::dot(wo, hit.geometric_normal)) * std::fabs(glm::dot(wi, hit.shading_normal));
+  return denominator > 0.0f ? numerator / denominator : 0.0f;
+}
+
 namespace {
 
 // The geometric normal flipped to wo's side, and the shading normal flipped with it.
@@ -61,7 +69,10 @@ float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
   return sampling::cosine_hemisphere_pdf(cos_shading);
 }
 
-bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out) {
+namespace {
+
+bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
+                 TransportMode mode) {
   const Material& material = *hit.material;
   const SidedNormals n = normals_towards(hit, wo);
   switch (material.kind) {
@@ -106,12 +117,21 @@ bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, Bs
       out.pdf = 1.0f - reflectance;
       // Radiance is not symmetric under refraction: it scales by (n_i/n_t)² when following
       // light into the denser medium (Veach 1997, §5.2; pbrt-v4 §9.5.2). Camera paths trace
-      // that flow backwards, so the factor applied here is 1/eta².
-      out.weight = Color(1.0f / (eta * eta));
+      // that flow backwards, so the factor applied here is 1/eta². Importance is not scaled.
+      out.weight = Color(mode == TransportMode::Radiance ? 1.0f / (eta * eta) : 1.0f);
       return true;
     }
   }
   return false;
+}
+
+}  // namespace
+
+bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
+                 TransportMode mode) {
+  if (!sample_lobe(hit, wo, u_lobe, u, out, mode)) return false;
+  if (mode == TransportMode::Importance) out.weight *= adjoint_shading_factor(hit, wo, out.wi);
+  return true;
 }
 
 }  // namespace gibench

@@ -27,6 +27,20 @@ inline vec3 reflect(const vec3& wo, const vec3& n) {
   return 2.0f * glm::dot(wo, n) * n - wo;
 }
 
+// What a path carries (Veach 1997, §3.7.5 and §5.2): radiance when it starts at the camera,
+// importance (flux, for photons) when it starts at a light. With `wo` pointing back to where
+// the path came from and `wi` the new direction, the two differ in two ways:
+//  * refraction scales radiance by 1/η² (η = n_t / n_i, the path's direction reversed) but
+//    not importance, whose flux is only split by Fresnel (pbrt-v4 §9.5.2);
+//  * shading normals make the BSDF non-symmetric: the adjoint carries the factor
+//    adjoint_shading_factor (Veach 1997, §5.3).
+enum class TransportMode { Radiance, Importance };
+
+// Veach 1997, eq. 5.17: |ω_o·n_s| |ω_i·n_g| / (|ω_o·n_g| |ω_i·n_s|), with ω_o pointing back to
+// where an importance path came from and ω_i its new direction; 1 without shading normals,
+// 0 where ω_o grazes the geometric surface.
+float adjoint_shading_factor(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
+
 struct BsdfSample {
   vec3 wi{0.0f};
   Color weight{0.0f};  // f · |cos θ_i| / pdf  (for specular lobes: the lobe's own weight)
@@ -40,8 +54,10 @@ Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 // Solid-angle density with which bsdf_sample picks wi (zero for specular materials).
 float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 // Samples an incident direction; false when the sample carries no energy. `u_lobe` picks
-// between reflection and refraction for dielectrics.
-bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out);
+// between reflection and refraction for dielectrics. In Importance mode the weight is the
+// adjoint's (see TransportMode); the direction and pdf are the same in both modes.
+bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
+                 TransportMode mode = TransportMode::Radiance);
 
 inline bool is_specular(const Material& m) {
   return m.kind != MaterialKind::Diffuse;

@@ -48,6 +48,18 @@ class LightSampler {
   // The light that `sample` uses for u_select ∈ [0, 1): the one whose interval of the
   // cumulative selection probabilities holds it (std::upper_bound on them).
   size_t pick(float u_select) const;
+  // What light `light` (from `pick`) is: an emitter (index into SceneView::emitters()), a
+  // point light or a directional light (index into the scene's lists).
+  enum class Kind { Emitter, Point, Directional };
+  struct Entry {
+    Kind kind;
+    size_t index;  // into emitters / point_lights / directional_lights
+  };
+  const Entry& light(size_t light) const { return lights_[light]; }
+  // The light that emitter `emitter` is, or -1 when it emits nothing (black).
+  int32_t light_of_emitter(int32_t emitter) const {
+    return emitter < 0 ? -1 : emitter_to_light_[static_cast<size_t>(emitter)];
+  }
   // The cumulative selection probabilities, one per light, the last exactly 1.
   const std::vector<float>& cumulative_probabilities() const { return cdf_; }
   // The emitting triangle that light `light` (from `pick`) is, or nullptr for any other kind
@@ -61,11 +73,6 @@ class LightSampler {
   }
 
  private:
-  enum class Kind { Emitter, Point, Directional };
-  struct Entry {
-    Kind kind;
-    size_t index;  // into emitters / point_lights / directional_lights
-  };
   float sphere_pdf(const Emitter& e, const vec3& from, const vec3& point, const vec3& normal) const;
 
   const SceneView& view_;

@@ -36,6 +36,14 @@ float uniform_cone_pdf(float cos_theta_max);
 // Uses the square-root parameterisation (Osada et al. 2002, "Shape distributions", eq. 1).
 vec3 uniform_triangle_barycentrics(vec2 u);
 
+// Veach's power heuristic with β = 2 (Veach & Guibas 1995, "Optimally Combining Sampling
+// Techniques for Monte Carlo Rendering", eq. 8) for one sample from each of two strategies:
+// the weight of the strategy with density pdf_this. Zero when both densities are zero.
+inline float power_heuristic(float pdf_this, float pdf_other) {
+  const float a = pdf_this * pdf_this, b = pdf_other * pdf_other;
+  return a + b > 0.0f ? a / (a + b) : 0.0f;
+}
+
 // ---- Inline definitions of the routines every diffuse bounce and light sample calls.
 
 namespace detail {

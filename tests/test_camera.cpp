@@ -87,5 +87,45 @@ TEST(Camera, CornellViewPutsRedWallOnTheLeft) {
   EXPECT_GT(left.direction.x, 0.0f);
 }
 
+// Light tracing's view of the camera (camera.h): raster_position inverts generate_ray, and
+// p(ω) integrates to 1 over the image's solid angle.
+TEST(Camera, RasterPositionInvertsGenerateRay) {
+  const Camera camera(asymmetric_camera());
+  for (const vec2 raster : {vec2(0.25f, 0.75f), vec2(39.5f, 0.1f), vec2(17.3f, 29.9f)}) {
+    const Ray ray = camera.generate_ray(raster.x, raster.y);
+    vec2 back;
+    ASSERT_TRUE(camera.raster_position(ray.origin + 7.0f * ray.direction, back));
+    EXPECT_NEAR(back.x, raster.x, 1e-4f);
+    EXPECT_NEAR(back.y, raster.y, 1e-4f);
+  }
+  vec2 unused;
+  const Ray outside = camera.generate_ray(-0.5f, 3.0f);
+  EXPECT_FALSE(camera.raster_position(outside.origin + outside.direction, unused));
+  EXPECT_FALSE(camera.raster_position(camera.position() - camera.w(), unused));
+}
+
+TEST(Camera, DirectionPdfIntegratesToOneOverTheImage) {
+  // Midpoint rule over the image plane at distance 1: dω = cos³θ dA (pbrt-v4 §5.4.1), so
+  // ∫ p dω = Σ p(ω) cos³θ ΔA, which must be 1 (A ΔA-sized cells).
+  const CameraDesc d = asymmetric_camera();
+  const Camera camera(d);
+  const int n = 200;
+  double integral = 0.0;
+  const double cell = static_cast<double>(camera.image_area_at_unit_distance()) / (n * n);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const vec3 dir =
+          camera.generate_ray((i + 0.5f) * d.width / n, (j + 0.5f) * d.height / n).direction;
+      const double c = glm::dot(dir, camera.w());
+      integral += camera.direction_pdf(dir) * c * c * c * cell;
+    }
+  }
+  EXPECT_NEAR(integral, 1.0, 1e-4);
+  // The importance is p / cos θ.
+  const vec3 centre = camera.generate_ray(20.0f, 15.0f).direction;
+  EXPECT_FLOAT_EQ(camera.importance(centre) * glm::dot(centre, camera.w()),
+                  camera.direction_pdf(centre));
+}
+
 }  // namespace
 }  // namespace gibench

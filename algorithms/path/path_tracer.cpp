@@ -3,19 +3,10 @@
 #include <tbb/enumerable_thread_specific.h>
 
 #include "common/bsdf.h"
+#include "common/sampling.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
-
-namespace {
-
-// Veach's power heuristic with β = 2 for one sample from each of two strategies.
-float power_heuristic(float pdf_this, float pdf_other) {
-  const float a = pdf_this * pdf_this, b = pdf_other * pdf_other;
-  return a + b > 0.0f ? a / (a + b) : 0.0f;
-}
-
-}  // namespace
 
 AlgorithmInfo PathTracer::info() {
   AlgorithmInfo info;
@@ -90,7 +81,7 @@ bool PathTracer::add_emission(PathState& path, const vec3& wo, const SurfaceHit*
       if (!path.previous_specular) {
         const float light_pdf = lights_->pdf(path.previous_position, hit->emitter, hit->position,
                                              hit->geometric_normal);
-        weight = power_heuristic(path.previous_bsdf_pdf, light_pdf);
+        weight = sampling::power_heuristic(path.previous_bsdf_pdf, light_pdf);
       }
       path.radiance += path.throughput * emitted * weight;
     }

@@ -3,8 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "common/ray_spawn.h"
-#include "common/sampling.h"
+#include "common/light_emission.h"
 
 namespace gibench {
 
@@ -12,17 +11,6 @@ namespace {
 
 float channel_mean(const Color& c) {
   return (c.r + c.g + c.b) / 3.0f;
-}
-
-// A ray leaving a point on an emitter, offset off the surface as every other spawned ray.
-Ray leave_surface(const SceneView& view, const vec3& point, const vec3& error, const vec3& normal,
-                  const vec3& direction) {
-  SurfaceHit at;
-  at.position = point;
-  at.position_error = error;
-  at.geometric_normal = normal;
-  at.shading_normal = normal;
-  return view.spawn_ray(at, direction);
 }
 
 }  // namespace
@@ -66,44 +54,24 @@ bool PhotonSource::emit(uint64_t photon, Sampler& sampler, EmittedPhoton& out) c
   const vec2 u_position = sampler.next_2d();
   const vec2 u_direction = sampler.next_2d();
   const Scene& scene = view_.scene();
+  EmissionSample emission;
   switch (light.kind) {
-    case Kind::Point: {
-      out.ray = Ray{scene.point_lights[light.index].position, sampling::uniform_sphere(u_direction),
-                    0.0f, kInfinity};
-      return true;
-    }
-    case Kind::Directional: {
-      const vec3 d = scene.directional_lights[light.index].direction;
-      const float radius = std::max(view_.bounds_radius(), 1e-30f);
-      const Frame frame(d);
-      const vec2 disc = sampling::uniform_disk_concentric(u_position) * radius;
-      // Twice the radius behind the centre: outside the bounding sphere, so the disc's
-      // rays reach every surface the light can.
-      const vec3 origin =
-          view_.bounds_center() - 2.0f * radius * d + disc.x * frame.s + disc.y * frame.t;
-      out.ray = Ray{origin, d, 0.0f, kInfinity};
-      return true;
-    }
-    case Kind::Emitter:
+    case Kind::Point:
+      emission = point_light_emission(scene.point_lights[light.index], u_direction);
       break;
+    case Kind::Directional:
+      emission =
+          directional_light_emission(view_, scene.directional_lights[light.index], u_position);
+      break;
+    case Kind::Emitter: {
+      const Emitter& e = view_.emitters()[light.index];
+      const float u_side = e.two_sided ? sampler.next_1d() : 0.0f;
+      if (!sample_emitter_emission(e, u_position, u_direction, u_side, emission)) return false;
+      break;
+    }
   }
-  const Emitter& e = view_.emitters()[light.index];
-  vec3 point, error, normal;
-  if (e.kind == Emitter::Kind::Triangle) {
-    const vec3 b = sampling::uniform_triangle_barycentrics(u_position);
-    point = b.x * e.p0 + b.y * e.p1 + b.z * e.p2;
-    error = barycentric_point_error(b, e.p0, e.p1, e.p2);
-    normal = e.normal;
-  } else {
-    normal = sampling::uniform_sphere(u_position);
-    point = e.center + e.radius * normal;
-    error = sphere_point_error(point);
-  }
-  vec3 side = normal;
-  if (e.two_sided && sampler.next_1d() < 0.5f) side = -normal;
-  const vec3 direction = Frame(side).to_world(sampling::cosine_hemisphere(u_direction));
-  out.ray = leave_surface(view_, point, error, normal, direction);
-  return is_finite(out.ray.origin) && is_finite(direction);
+  out.ray = emission_ray(view_, emission);
+  return is_finite(out.ray.origin);
 }
 
 }  // namespace gibench

@@ -8,13 +8,13 @@
 // photons of a pass are numbered 0 … total − 1, light by light, so photon i's light and its
 // random stream depend only on i.
 //
-//   area light (triangle, sphere): point uniform by area, direction cosine-distributed
-//     about the emitting side's normal (Lambertian emitter); Φ = π A L, doubled and the
-//     side chosen with probability ½ when two-sided
-//   point light: direction uniform on the sphere; Φ = 4π I
-//   directional light: origin uniform on a disc of the scene's bounding radius R,
-//     perpendicular to the light, placed outside the bounding sphere; Φ = π R² E — the same
-//     disc the light sampler uses for selection (lights.cpp)
+// Each photon's ray comes from the shared emission sampler (common/light_emission.h):
+//   area light (triangle, sphere): Φ = π A L, doubled when two-sided
+//   point light: Φ = 4π I
+//   directional light: Φ = π R² E over the disc of the scene's bounding radius R — the
+//     same disc the light sampler uses for selection (lights.cpp)
+// The photon carries Φ_l / n_l rather than the sample's L |cos θ| / (p_A p_ω), which is the
+// same in expectation; the even split makes the photons of one light sum exactly to Φ_l.
 #pragma once
 
 #include <cstdint>

@@ -18,15 +18,6 @@ namespace {
 // Photons per work item: results are kept per chunk and joined in chunk order.
 constexpr uint64_t kChunk = 4096;
 
-// Veach's adjoint correction for shading normals (Veach 1997, §5.3); 1 without them.
-float adjoint_shading_factor(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
-  const float numerator =
-      std::fabs(glm::dot(wo, hit.shading_normal)) * std::fabs(glm::dot(wi, hit.geometric_normal));
-  const float denominator =
-      std::fabs(glm::dot(wo, hit.geometric_normal)) * std::fabs(glm::dot(wi, hit.shading_normal));
-  return denominator > 0.0f ? numerator / denominator : 0.0f;
-}
-
 void trace_one(const SceneView& view, const EmittedPhoton& emitted, Sampler& sampler,
                const PhotonTraceOptions& options, std::vector<Photon>& out, uint64_t& rays) {
   Ray ray = emitted.ray;
@@ -61,11 +52,9 @@ void trace_one(const SceneView& view, const EmittedPhoton& emitted, Sampler& sam
     const float u_lobe = sampler.next_1d();
     const vec2 u_direction = sampler.next_2d();
     BsdfSample scattered;
-    if (!bsdf_sample(hit, wo, u_lobe, u_direction, scattered)) return;
-    // Flux transport: the dielectric's radiance scaling does not apply (file comment); its
-    // lobes were chosen with their Fresnel probabilities, so the weight is exactly 1.
-    Color weight = hit.material->kind == MaterialKind::Dielectric ? Color(1.0f) : scattered.weight;
-    weight *= adjoint_shading_factor(hit, wo, scattered.wi);
+    if (!bsdf_sample(hit, wo, u_lobe, u_direction, scattered, TransportMode::Importance)) return;
+    // Flux transport (file comment): the adjoint's weight, with no radiance scaling.
+    const Color weight = scattered.weight;
     const float q = std::min(1.0f, max_component(weight));
     if (!(q > 0.0f) || !(sampler.next_1d() < q)) return;
     power *= weight / q;

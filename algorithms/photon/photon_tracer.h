@@ -2,15 +2,11 @@
 // follow specular surfaces as the material scatters them, are stored at every diffuse
 // surface they reach, and go on from there by Russian roulette on the albedo.
 //
-// Photons carry flux, not radiance. Two things differ from camera paths:
-//  * Refraction: radiance crossing into a denser medium is scaled by (η_t/η_i)², which
-//    bsdf_sample applies (as 1/η² for the reversed camera direction); flux is conserved, so
-//    a photon's power is only split by Fresnel, never scaled by η² (pbrt-v4 §9.5.2:
-//    TransportMode::Importance drops the factor; Veach 1997, §5.2). Since bsdf_sample picks
-//    each dielectric lobe with its Fresnel probability, the photon keeps its power.
-//  * Shading normals make the BSDF non-symmetric; the adjoint carries the factor
-//    |ω_o·n_s| |ω_i·n_g| / (|ω_o·n_g| |ω_i·n_s|) (Veach 1997, §5.3), where ω_o points
-//    back to where the photon came from and ω_i is its new direction.
+// Photons carry flux, not radiance, so they scatter with TransportMode::Importance
+// (common/bsdf.h): refraction splits a photon's power by Fresnel but never scales it by η²
+// (Veach 1997, §5.2), and shading normals carry the adjoint's factor (Veach 1997, §5.3).
+// Since bsdf_sample picks each dielectric lobe with its Fresnel probability, a photon
+// crossing glass keeps its power.
 // Russian roulette continues with q = min(1, max channel of the scattering weight) and
 // divides by q (Arvo & Kirk 1990): unbiased, and the stored powers stay near their emitted
 // value instead of decaying (Jensen 2001, ch. 5).

@@ -149,8 +149,8 @@ gibench_add_fault(NAME film_sample_weight SOURCE common/film.cpp
 
 # Every algorithm: the reference algorithm (path) and each one it is compared with.
 gibench_add_fault(NAME path_mis_weight SOURCE algorithms/path/path_tracer.cpp
-  LINE "        weight = power_heuristic(path.previous_bsdf_pdf, light_pdf);"
-  REPLACEMENT "        weight = 0.97f * power_heuristic(path.previous_bsdf_pdf, light_pdf);"
+  LINE "        weight = sampling::power_heuristic(path.previous_bsdf_pdf, light_pdf);"
+  REPLACEMENT "        weight = 0.97f * sampling::power_heuristic(path.previous_bsdf_pdf, light_pdf);"
   EXPECT path-furnace:image_mean)
 gibench_add_fault(NAME whitted_area_light SOURCE algorithms/whitted/direct_lighting.cpp
   LINE "    sum += emitter.radiance * (cos_surface_over_distance * cos_light_over_distance);"

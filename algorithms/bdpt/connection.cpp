@@ -1,0 +1,111 @@
+#include "algorithms/bdpt/connection.h"
+
+#include "algorithms/bdpt/mis_weight.h"
+
+namespace gibench::bdpt {
+
+namespace {
+
+vec3 unit_towards(const PathVertex& from, const PathVertex& to) {
+  return glm::normalize(to.position() - from.position());
+}
+
+}  // namespace
+
+bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
+             int t, Sampler& sampler, bool weighted, Contribution& out, WalkCounters& counters) {
+  const SceneView& view = paths.view();
+  PathVertex sampled;  // s = 1: the light vertex the connection samples
+  const PathVertex* sampled_light = nullptr;
+  Color value(0.0f);
+  Ray shadow;
+  bool needs_shadow_ray = true;
+
+  if (s == 0) {
+    // The camera subpath reached a light by itself.
+    const PathVertex& z = camera[t - 1];
+    if (z.hit.emitter < 0) return false;
+    value = z.beta * paths.emitted(z, unit_towards(z, camera[t - 2]));
+    needs_shadow_ray = false;
+  } else if (t == 1) {
+    // Light tracing: join the light subpath's last vertex to the pinhole.
+    const PathVertex& y = light[s - 1];
+    // A point light seen directly covers no area of the image: like every other algorithm
+    // here (and pbrt-v4), the camera does not see it.
+    if (y.delta || y.delta_light) return false;
+    const Camera& cam = paths.camera();
+    if (!cam.raster_position(y.position(), out.raster)) return false;
+    const vec3 d = cam.position() - y.position();
+    const float distance2 = glm::dot(d, d);
+    const vec3 towards_camera = d / std::sqrt(distance2);
+    const float importance = cam.direction_pdf(-towards_camera);  // W_e cos θ_camera
+    Color f;
+    float cos_y = 1.0f;
+    if (s == 1) {
+      f = paths.emitted(y, towards_camera);
+      if (y.on_surface()) cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
+    } else {
+      f = paths.scattering(y, unit_towards(y, light[s - 2]), towards_camera);
+      cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
+    }
+    value = y.beta * f * (cos_y * importance / distance2);
+    if (is_black(value)) return false;
+    shadow = view.spawn_ray_to(y.hit, cam.position());
+  } else if (s == 1) {
+    // Next-event estimation from the camera subpath's last vertex.
+    const PathVertex& z = camera[t - 1];
+    if (z.delta) return false;
+    const LightSampler& lights = paths.lights();
+    const float u_select = sampler.next_1d();
+    const vec2 u = sampler.next_2d();
+    LightSample sample;
+    if (!lights.sample(z.position(), u_select, u, sample)) return false;
+    const size_t picked = lights.pick(u_select);  // the light `sample` chose
+    const Color f = paths.scattering(z, sample.wi, unit_towards(z, camera[t - 2]));
+    // f' |cos θ_z| with the geometric cosine gives f_s |ω_i·n_s| (subpath_sampler.h).
+    value = z.beta * f * sample.radiance *
+            (std::fabs(glm::dot(sample.wi, z.hit.geometric_normal)) / sample.pdf);
+    if (is_black(value)) return false;
+    sampled.kind = PathVertex::Kind::Light;
+    sampled.hit.position = sample.point;
+    sampled.hit.position_error = sample.point_error;
+    sampled.hit.geometric_normal = sample.normal;
+    sampled.hit.shading_normal = sample.normal;
+    const LightSampler::Entry& entry = lights.light(picked);
+    if (entry.kind == LightSampler::Kind::Emitter)
+      sampled.hit.emitter = static_cast<int32_t>(entry.index);
+    sampled.light = static_cast<int32_t>(picked);
+    sampled.delta_light = sample.is_delta;
+    sampled.pdf_forward = paths.light_origin_pdf(sampled);
+    sampled_light = &sampled;
+    shadow = sample.is_delta
+                 ? view.spawn_ray_to(z.hit, sample.point)
+                 : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
+  } else {
+    // Join a light subpath vertex and a camera subpath vertex.
+    const PathVertex& y = light[s - 1];
+    const PathVertex& z = camera[t - 1];
+    if (y.delta || z.delta) return false;
+    const vec3 d = z.position() - y.position();
+    const float distance2 = glm::dot(d, d);
+    if (!(distance2 > 0.0f)) return false;
+    const vec3 y_to_z = d / std::sqrt(distance2);
+    const Color f_y = paths.scattering(y, unit_towards(y, light[s - 2]), y_to_z);
+    const Color f_z = paths.scattering(z, -y_to_z, unit_towards(z, camera[t - 2]));
+    const float geometry = std::fabs(glm::dot(y.hit.geometric_normal, y_to_z)) *
+                           std::fabs(glm::dot(z.hit.geometric_normal, y_to_z)) / distance2;
+    value = y.beta * f_y * f_z * z.beta * geometry;
+    if (is_black(value)) return false;
+    shadow = view.spawn_ray_to(y.hit, z.position(), z.hit.geometric_normal, z.hit.position_error);
+  }
+
+  if (needs_shadow_ray) {
+    ++counters.shadow_rays;
+    if (view.occluded(shadow)) return false;
+  }
+  out.weight = weighted ? mis_weight(paths, light, s, camera, t, sampled_light) : 1.0f;
+  out.value = value * out.weight;
+  return true;
+}
+
+}  // namespace gibench::bdpt

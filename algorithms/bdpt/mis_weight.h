@@ -1,0 +1,33 @@
+// The multiple-importance weight of one bidirectional strategy (Veach 1997, §10.2; the
+// power heuristic with β = 2, Veach & Guibas 1995).
+//
+// A path of k + 1 vertices can be made by k + 1 strategies (s, t): s vertices from a light
+// subpath and t from the camera subpath, joined by one connecting edge (for a pinhole camera
+// t ≥ 1). With p_s the density of the strategy with s light vertices, the power heuristic's
+// weight is w_s = p_s² / Σ_i p_i². The densities share every factor but those of the vertices
+// where the strategies differ, so w_s is computed from ratios: moving the connection one
+// vertex towards the camera multiplies p_i by (pdf_reverse / pdf_forward) of the vertex that
+// changes subpath, and likewise towards the light (Veach 1997, eq. 10.9; pbrt-v4 §13.4.4's
+// MISWeight). A strategy that would connect at a specular vertex, or sample a point light's
+// position by hitting it, has density zero and is left out of the sum; a zero density
+// elsewhere (after a specular bounce) counts as 1 in the ratios, which cancel in pairs.
+//
+// The connection changes four densities, which the subpaths could not know: the reverse
+// densities of the two connected vertices and of their predecessors; for s = 1 the light
+// vertex is the one the connection sampled (`sampled_light`), its forward density the light
+// subpath's (the light's selection probability times its area density) whatever rule chose
+// it, so that every strategy's weight of one path uses the same densities and the weights
+// sum to 1.
+#pragma once
+
+#include "algorithms/bdpt/path_vertex.h"
+#include "algorithms/bdpt/subpath_sampler.h"
+
+namespace gibench::bdpt {
+
+// w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
+// `sampled_light` when s = 1 and it is given) joined to the first t of `camera`.
+float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
+                 const PathVertex* camera, int t, const PathVertex* sampled_light);
+
+}  // namespace gibench::bdpt

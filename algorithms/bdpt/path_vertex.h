@@ -1,0 +1,54 @@
+// One vertex of a camera or light subpath of the bidirectional path tracer, with the two
+// densities its multiple-importance weights need (Veach 1997, §10.2; pbrt-v4 §13.3's layout).
+//
+// Densities are per unit area at the vertex (the measure of the path integral, Veach 1997,
+// eq. 8.7), for the two directions in which the vertex can be sampled:
+//   pdf_forward: by the subpath that holds it, from the vertex before it;
+//   pdf_reverse: by the other subpath, from the vertex after it.
+// Both are zero after a specular bounce, whose densities are Dirac deltas; such a vertex is
+// `delta` and no strategy connects at it.
+#pragma once
+
+#include <cstdint>
+
+#include "common/accel.h"
+
+namespace gibench::bdpt {
+
+struct PathVertex {
+  enum class Kind : uint8_t { Camera, Light, Surface };
+  Kind kind = Kind::Surface;
+  // The surface point (for light vertices the emitting point, its geometric normal zero for a
+  // point light; for the camera only the position).
+  SurfaceHit hit;
+  // The subpath's throughput up to and including this vertex: for camera subpaths the
+  // radiance weight of the pixel estimate, for light subpaths the power (Veach 1997,
+  // eq. 10.5, the α_i).
+  Color beta{0.0f};
+  float pdf_forward = 0.0f;
+  float pdf_reverse = 0.0f;
+  bool delta = false;        // scattered by a specular BSDF
+  bool delta_light = false;  // a light vertex of a point light (a delta in position)
+  int32_t light = -1;        // light vertices: the light (LightSampler index)
+
+  const vec3& position() const { return hit.position; }
+  // The vertex lies on a surface: densities converted to it carry its cosine.
+  bool on_surface() const {
+    return hit.geometric_normal.x != 0.0f || hit.geometric_normal.y != 0.0f ||
+           hit.geometric_normal.z != 0.0f;
+  }
+};
+
+// A solid-angle density at `from` for the direction towards `to`, converted to a density
+// per unit area at `to`: p_A = p_ω |cos θ_to| / d² (pbrt-v4 eq. 4.13).
+inline float solid_angle_to_area(float pdf_solid_angle, const vec3& from, const PathVertex& to) {
+  const vec3 d = to.position() - from;
+  const float distance2 = glm::dot(d, d);
+  if (!(distance2 > 0.0f)) return 0.0f;
+  float pdf = pdf_solid_angle / distance2;
+  if (to.on_surface())
+    pdf *= std::fabs(glm::dot(to.hit.geometric_normal, d)) / std::sqrt(distance2);
+  return pdf;
+}
+
+}  // namespace gibench::bdpt

@@ -1,0 +1,192 @@
+// Bidirectional path tracing (algorithms/bdpt/, Veach 1997, ch. 10) against closed forms and
+// the path tracer: every strategy alone and the MIS combination. Each statistical check is
+// paired with a deliberately broken input that it must reject.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "algorithms/bdpt/mis_weight.h"
+#include "algorithms/bdpt/subpath_sampler.h"
+#include "algorithms/registry.h"
+#include "common/film_z_test.h"
+#include "common/input_error.h"
+#include "common/scene_loader.h"
+#include "harness/pinned_reference.h"
+#include "scene_builders.h"
+#include "statistical_checks.h"
+
+namespace gibench {
+namespace {
+
+using testing::add_material;
+using testing::make_camera;
+using testing::make_sphere;
+using testing::pooled_mean;
+using testing::render;
+
+// Closed diffuse sphere of albedo ρ emitting Le = 1 on both sides, seen from its centre
+// (docs/testing.md, "Closed-sphere furnace"): paths of exactly k scatterings carry Le ρ^k.
+Scene furnace(float albedo) {
+  Scene scene;
+  add_material(scene, MaterialKind::Diffuse, Color(albedo));
+  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
+  sphere.emission = Color(1.0f);
+  sphere.two_sided_emission = true;
+  scene.shapes.push_back(sphere);
+  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
+  return scene;
+}
+
+Scene small_scene(const std::string& file, int width, int height) {
+  Scene scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/" + file);
+  scene.camera.width = width;
+  scene.camera.height = height;
+  return scene;
+}
+
+std::map<std::string, std::string> strategy(int s, int t, int max_bounces) {
+  return {{"strategy_s", std::to_string(s)},
+          {"strategy_t", std::to_string(t)},
+          {"max_bounces", std::to_string(max_bounces)}};
+}
+
+TEST(Bdpt, EveryStrategyAloneIsUnbiasedOnTheFurnace) {
+  // Strategy (s, t) alone renders exactly the paths of s + t − 2 scatterings: Le ρ^(s+t−2)
+  // in every pixel. A 3% albedo error must be rejected for the strategies with a scattering.
+  constexpr float kAlbedo = 0.5f;
+  const double critical = testing::critical_z(0.01, 20);
+  for (int length = 2; length <= 4; ++length) {
+    for (int t = 1; t <= length; ++t) {
+      const int s = length - t;
+      SCOPED_TRACE("s = " + std::to_string(s) + ", t = " + std::to_string(t));
+      const double expected = std::pow(kAlbedo, length - 2);
+      // Light tracing (t = 1) lands in the 60° image from few light paths: more passes.
+      const int passes = t == 1 ? 16384 : 1024;
+      const Film film = render(furnace(kAlbedo), "bdpt", passes, 7, strategy(s, t, length - 2));
+      ASSERT_EQ(film.total_nonfinite_samples(), 0u);
+      const auto got = pooled_mean(film, 1);
+      EXPECT_LT(std::fabs(got.z_against(expected)), critical)
+          << got.mean << " +- " << got.standard_error << " vs " << expected;
+      if (length > 2) {
+        const Film broken =
+            render(furnace(0.97f * kAlbedo), "bdpt", passes, 7, strategy(s, t, length - 2));
+        EXPECT_GT(std::fabs(pooled_mean(broken, 1).z_against(expected)), critical);
+      }
+    }
+  }
+}
+
+TEST(Bdpt, CombinationConvergesToTheFurnaceClosedForm) {
+  // max_bounces = n: Le (1 − ρ^(n+1)) / (1 − ρ).
+  constexpr float kAlbedo = 0.5f;
+  const double critical = testing::critical_z(0.01, 2);
+  const double expected = (1.0 - std::pow(0.5, 6)) / (1.0 - 0.5);
+  const Film film = render(furnace(kAlbedo), "bdpt", 256, 3, {{"max_bounces", "5"}});
+  const auto got = pooled_mean(film, 1);
+  EXPECT_LT(std::fabs(got.z_against(expected)), critical)
+      << got.mean << " +- " << got.standard_error << " vs " << expected;
+  const Film broken = render(furnace(0.97f * kAlbedo), "bdpt", 256, 3, {{"max_bounces", "5"}});
+  EXPECT_GT(std::fabs(pooled_mean(broken, 1).z_against(expected)), critical);
+}
+
+// The pinned references (scenes/references/, docs/references.md): path-traced with 262,144
+// samples per pixel at 32 x 32, far sharper than the BDPT film.
+static Reference pin(const std::string& scene_file) {
+  return load_pinned_reference(std::string(GIBENCH_SCENES_DIR) + "/" + scene_file,
+                               std::make_pair(32, 32),
+                               std::string(GIBENCH_SCENES_DIR) + "/references");
+}
+
+// The per-pixel Z-test against a pin. Where the scene has heavy-tailed pixels (caustics seen
+// in mirrors: paths that only unidirectional sampling finds, for BDPT as for the path
+// tracer), a few hundred samples underestimate their own variance; as the check gate does
+// (docs/check.md), the film's variance is raised to at least the pin's per-sample variance
+// over the film's sample count.
+FilmZTest against_pin(const Film& film, const Reference& reference, bool heavy_tails) {
+  const double pin_samples = reference.provenance.at("passes").get<double>();
+  return film_z_test(
+      film,
+      [&](int x, int y, dvec3& value, dvec3& variance) {
+        value = reference.mean.at(x, y);
+        variance = reference.variance_of_mean.at(x, y);
+        if (heavy_tails) {
+          const double n = static_cast<double>(film.pixel(x, y).samples);
+          const dvec3 own = film.variance_of_mean(x, y);
+          variance +=
+              glm::max(dvec3(0.0), reference.variance_of_mean.at(x, y) * pin_samples / n - own);
+        }
+      },
+      0.01, 1e-4);
+}
+
+dvec3 image_mean(const Film& film) {
+  dvec3 sum(0.0);
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) sum += film.mean(x, y);
+  return sum / static_cast<double>(film.pixel_count());
+}
+
+TEST(Bdpt, AgreesWithThePathTracerPixelByPixel) {
+  // The per-pixel Z-test at family-wise α = 0.01 over the 3072 pixel × channel tests, and the
+  // image mean within 1% (measured: within 0.3% on both scenes). The light 3% dimmer must fail
+  // the image mean; a wrong MIS weight (every strategy weighted 1: paths counted by several
+  // strategies) must fail the pixel test.
+  for (const char* file : {"cornell-box.json", "cornell-spheres.json"}) {
+    SCOPED_TRACE(file);
+    const bool heavy_tails = std::string(file) == "cornell-spheres.json";
+    const Reference reference = pin(file);
+    dvec3 want(0.0);
+    for (const dvec3& p : reference.mean.pixels) want += p;
+    want /= static_cast<double>(reference.mean.pixels.size());
+    Scene scene = small_scene(file, 32, 32);
+    const Film film = render(scene, "bdpt", 512, 2);
+    const FilmZTest z = against_pin(film, reference, heavy_tails);
+    EXPECT_GT(z.pass_fraction(), 0.998) << "worst |z| " << z.worst_z;
+    const dvec3 got = image_mean(film);
+    for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.01) << c;
+
+    const FilmZTest unweighted =
+        against_pin(render(scene, "bdpt", 512, 2, {{"mis", "false"}}), reference, heavy_tails);
+    EXPECT_LT(unweighted.pass_fraction(), 0.9) << "MIS weights of 1 went unnoticed";
+    for (Shape& shape : scene.shapes) shape.emission *= 0.97f;
+    const dvec3 dim = image_mean(render(scene, "bdpt", 512, 2));
+    EXPECT_GT(std::fabs(dim.g / want.g - 1.0), 0.01) << "a 3% power error went unnoticed";
+  }
+}
+
+TEST(Bdpt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
+  // Splats are added in tile order (common/splat_pass.h): the image does not depend on the
+  // thread count, and two advances of 4 passes equal one of 8.
+  const Scene scene = small_scene("cornell-spheres.json", 20, 20);
+  const Film one = render(scene, "bdpt", 8, 5, {}, 1);
+  const Film two = render(scene, "bdpt", 8, 5, {}, 2);
+  const AlgorithmEntry& entry = find_algorithm("bdpt");
+  const SceneView view(scene);
+  auto split = entry.create();
+  split->prepare(view, Settings::resolve(entry.info().settings, {}, "bdpt"), 5);
+  Film film(20, 20);
+  split->advance(film, 4);
+  split->advance(film, 4);
+  EXPECT_EQ(split->stats().at("samples_per_pixel").get<uint64_t>(), 8u);
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 20; ++x) {
+      ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
+      ASSERT_EQ(one.mean(x, y), film.mean(x, y)) << x << "," << y;
+      ASSERT_EQ(one.pixel(x, y).samples, 8u);
+    }
+  }
+  EXPECT_EQ(one.total_nonfinite_samples(), 0u);
+}
+
+TEST(Bdpt, RefusesHalfAStrategyAndImpossibleOnes) {
+  const Scene scene = furnace(0.5f);
+  EXPECT_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "2"}}), InputError);
+  EXPECT_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "2"}, {"strategy_t", "0"}}), InputError);
+  EXPECT_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "0"}, {"strategy_t", "1"}}), InputError);
+  EXPECT_NO_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "1"}, {"strategy_t", "1"}}));
+}
+
+}  // namespace
+}  // namespace gibench
