@@ -2,8 +2,8 @@
 # images, the references they name) and links gibench_common for JSON and image reading —
 # never an algorithm (docs/design.md, "Layers and data flow").
 # The page's script is these files concatenated in this order (report_html.cpp).
-set(report_asset_names dom_helpers_js hdr_image_js image_viewer_js plots_js self_test_js
-                       report_main_js report_css)
+set(report_asset_names dom_helpers_js hdr_image_js error_maps_js image_viewer_js viewer_crops_js
+                       plots_js self_test_js report_main_js report_css)
 set(report_asset_files "")
 foreach(name ${report_asset_names})
   string(REGEX REPLACE "_(js|css)$" ".\\1" file ${name})
@@ -36,3 +36,6 @@ add_library(gibench_reports STATIC
 )
 target_link_libraries(gibench_reports PUBLIC gibench_common PRIVATE gibench_warnings)
 add_dependencies(gibench_reports gibench_version_header)
+# The report links docs/stress.md of this source tree when it is there (report_writer.cpp).
+target_compile_definitions(gibench_reports PRIVATE
+                           GIBENCH_REPORT_DOCS_DIR="${PROJECT_SOURCE_DIR}/docs")

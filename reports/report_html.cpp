@@ -54,7 +54,10 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
                         {"exr", image.exr_href},
                         {"saturated", image.saturated_values},
                         {"rel_mse", finite_or_null(image.rel_mse)},
-                        {"problem", image.problem}});
+                        {"problem", image.problem},
+                        {"sigma", image.sigma_half_base64},
+                        {"sigma_seeds", image.sigma_seeds},
+                        {"sigma_problem", image.sigma_problem}});
     budgets.push_back({{"label", data.budgets[b].label},
                        {"equal_time", data.budgets[b].equal_time},
                        {"images", list}});
@@ -110,7 +113,8 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
 // The legend under the plots, as HTML so labels are escaped here and readable without the
 // script: colour, label, and the slopes fitted to the plotted curves.
 std::string legend_html(const json& scene_data) {
-  std::string out = "<ul class=\"legend\">";
+  std::string out =
+      "<ul class=\"legend\"><li class=\"legend-title\">Colours in all three plots:</li>";
   for (const json& curve : scene_data["convergence"]) {
     const size_t v = curve["variant"].get<size_t>();
     const json& variant = scene_data["variants"][v];
@@ -142,7 +146,9 @@ std::string scene_section(const ReportData& data, size_t s, const json& scene_da
   out +=
       "<noscript><p>The image viewer and plots need JavaScript; the EXR files are in "
       "report-files/ and cells/.</p></noscript>";
-  out += "<h3>Convergence and speed–accuracy</h3><div class=\"plots\">";
+  // The legend first, across the width: it names the colours of all three plots.
+  out +=
+      "<h3>Convergence and speed–accuracy</h3>" + legend_html(scene_data) + "<div class=\"plots\">";
   const char* plots[][2] = {
       {"samples",
        "relMSE against passes (log–log; a pass is one sample per pixel only for path, Whitted "
@@ -155,7 +161,7 @@ std::string scene_section(const ReportData& data, size_t s, const json& scene_da
     out += "<figure><canvas class=\"plot\" width=\"440\" height=\"320\" data-scene=\"" + n +
            "\" data-plot=\"" + kind + "\"></canvas><figcaption>" + caption +
            "</figcaption></figure>";
-  out += "</div>" + legend_html(scene_data);
+  out += "</div>";
   out += "<h3>Rankings</h3>" + ranking_tables(data, s);
   out += "<h3>Time to target</h3>" + time_to_target_table(data, s);
   out += "<h3>Cost and counters</h3>" + cost_table(data, s);
@@ -204,9 +210,13 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
   if (!data.stress.is_null()) out += " · <a href=\"#robustness\">Robustness</a>";
   out +=
       " · <a href=\"#machine\">Machine</a> · <a href=\"#configuration\">Configuration</a>"
-      "</nav><p class=\"keys\">Viewer keys: 1–9 choose the image (1 = reference), "
-      "+ and − change the exposure, 0 resets the view; drag to pan, wheel to zoom. Each "
-      "image is shown beside its relMSE map.</p></header>";
+      "</nav><p class=\"keys\">Viewer keys (on the viewer last clicked): 1–9 choose image A "
+      "(1 = reference), Shift + 1–9 image B; s splits A | B (drag the divider), hold f to flip "
+      "A and B; + and − zoom, 0 fits; e and Shift + E raise and lower the exposure by half a "
+      "stop; m switches the error map (relMSE, signed difference, Z-score); c the crop tool "
+      "(or Shift + drag), Esc removes the crop. Drag to pan, wheel to zoom, hover for the "
+      "pixel's values (docs/report.md, \"Image viewer\").</p></header>";
+  out += robustness_banner(data, info.stress_docs_href);
   out += "<section id=\"summary\"><h2>Summary</h2>" + summary_tables(data) + "</section>";
   for (size_t s = 0; s < data.scenes.size(); ++s) out += scene_section(data, s, page["scenes"][s]);
   out += robustness_section(data);
@@ -222,8 +232,9 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
   // declarations and leave no globals.
   out += "(function () {\n'use strict';\n";
   for (const std::string_view part :
-       {report_assets::dom_helpers_js, report_assets::hdr_image_js, report_assets::image_viewer_js,
-        report_assets::plots_js, report_assets::self_test_js, report_assets::report_main_js})
+       {report_assets::dom_helpers_js, report_assets::hdr_image_js, report_assets::error_maps_js,
+        report_assets::image_viewer_js, report_assets::viewer_crops_js, report_assets::plots_js,
+        report_assets::self_test_js, report_assets::report_main_js})
     out += part;
   out += "})();\n</script></body></html>\n";
   return out;

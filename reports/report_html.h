@@ -21,6 +21,13 @@ struct ViewerImage {
   size_t saturated_values = 0;
   double rel_mse = 0.0;  // the cell's final relMSE (full precision, from results.json)
   std::string problem;
+  // Per pixel, the sample standard deviation over the seeds' final images of the pixel's
+  // mean over R, G, B: the standard error of the one seed shown (docs/report.md, "Per-pixel
+  // standard error"). Base64 half; empty when fewer than two seeds have an image, and
+  // `sigma_problem` says why.
+  std::string sigma_half_base64;
+  size_t sigma_seeds = 0;  // the seeds it was estimated from
+  std::string sigma_problem;
 };
 
 struct SceneImages {
@@ -37,6 +44,9 @@ struct SceneImages {
 struct ReportPageInfo {
   std::string generated_at;       // UTC, ISO 8601
   std::string generator_version;  // the gibench code version that wrote the report
+  // docs/stress.md of the gibench source, relative to the report file; empty when that file
+  // was not there when the report was written (the page then names the path unlinked).
+  std::string stress_docs_href = {};
 };
 
 // A fixed palette: variant i gets colour i mod its size, the same in every plot and legend.

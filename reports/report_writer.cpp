@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "common/image_io.h"
 #include "common/input_error.h"
@@ -46,6 +47,53 @@ std::string scene_folder_name(size_t index, const std::string& key) {
   return fmt::format("scene{}-{}", index, key);
 }
 
+// Per pixel, the sample standard deviation over the seeds' images of the mean over R, G, B
+// (Welford's update, in double), as halves: the standard error of any one seed's image. The
+// cells' EXRs hold no variance channels (docs/results-schema.md), so the seeds are the only
+// honest estimate; with k seeds it has k − 1 degrees of freedom.
+void seed_sigma(const ReportData& data, const std::vector<const ReportCell*>& cells,
+                const std::vector<float>& shown_rgb, const ReportCell* shown, int width, int height,
+                ViewerImage& image) {
+  const size_t pixels = static_cast<size_t>(width) * static_cast<size_t>(height);
+  std::vector<double> mean(pixels, 0.0), m2(pixels, 0.0);
+  size_t seeds = 0;
+  auto add = [&](const std::vector<float>& rgb) {
+    ++seeds;
+    for (size_t p = 0; p < pixels; ++p) {
+      const double x = (double{rgb[3 * p]} + rgb[3 * p + 1] + rgb[3 * p + 2]) / 3.0;
+      const double delta = x - mean[p];
+      mean[p] += delta / static_cast<double>(seeds);
+      m2[p] += delta * (x - mean[p]);
+    }
+  };
+  add(shown_rgb);
+  std::string unreadable;
+  for (const ReportCell* cell : cells) {
+    if (cell == shown || cell->status != "ok" || cell->exr.empty()) continue;
+    try {
+      const FloatImage other = read_image(data.folder / cell->exr);
+      const std::vector<float> rgb = channels(other, {"R", "G", "B"});
+      if (rgb.empty() || other.width != width || other.height != height) {
+        unreadable = cell->exr + " has no R, G, B channels of the reference's size";
+        continue;
+      }
+      add(rgb);
+    } catch (const std::exception& e) {
+      unreadable = e.what();
+    }
+  }
+  image.sigma_seeds = seeds;
+  if (seeds < 2) {
+    image.sigma_problem = unreadable.empty() ? "one seed with an image: no spread over seeds"
+                                             : "one readable seed (" + unreadable + ")";
+    return;
+  }
+  std::vector<float> sigma(pixels);
+  for (size_t p = 0; p < pixels; ++p)
+    sigma[p] = static_cast<float>(std::sqrt(m2[p] / static_cast<double>(seeds - 1)));
+  image.sigma_half_base64 = encode_half_image(sigma).base64;
+}
+
 ViewerImage cell_image(const ReportData& data, const std::vector<const ReportCell*>& cells,
                        const std::string& variant, int width, int height,
                        const fs::path& report_dir) {
@@ -83,6 +131,7 @@ ViewerImage cell_image(const ReportData& data, const std::vector<const ReportCel
       const HalfImage half = encode_half_image(rgb);
       image.rgb_half_base64 = half.base64;
       image.saturated_values = half.saturated_values;
+      seed_sigma(data, cells, rgb, chosen, width, height, image);
     }
   } catch (const std::exception& e) {
     image.problem = e.what();
@@ -158,8 +207,12 @@ ReportResult write_report(const fs::path& folder, const std::optional<fs::path>&
     for (const auto& row : images.back().by_budget)
       for (const ViewerImage& image : row) result.images += !image.rgb_half_base64.empty();
   }
-  const std::string html =
-      render_report_html(data, images, {utc_now(), std::string(GIBENCH_CODE_VERSION)});
+  ReportPageInfo info{utc_now(), std::string(GIBENCH_CODE_VERSION), ""};
+  const fs::path stress_docs = fs::path(GIBENCH_REPORT_DOCS_DIR) / "stress.md";
+  std::error_code ignored;
+  if (!data.stress.is_null() && fs::is_regular_file(stress_docs, ignored))
+    info.stress_docs_href = escape_html(href(stress_docs, report_dir));
+  const std::string html = render_report_html(data, images, info);
   write_text_file_atomically(result.file, html);
   result.bytes = fs::file_size(result.file);
   result.scenes = data.scenes.size();

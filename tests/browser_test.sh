@@ -42,6 +42,46 @@ check "matrix writes report.html" [ -s "$report" ]
 check "matrix reports the report" grep -qF "report.html" "$work/stdout"
 check "reference EXR beside the report" [ -s "$work/m/report-files/scene0-furnace-renamed/reference.exr" ]
 
+# A stress.json beside the results (docs/stress.md), as `gibench stress --out` writes it: the
+# report's robustness section and its banner. Long criteria and an unbreakable detail (a long
+# path) are what made the table scroll sideways with 200 px rows; 2 known limits and 3
+# failures that are not known limits, over 5 cases × 3 algorithms.
+python3 - "$work/m/stress.json" <<'PY'
+import json, sys
+criterion = ("scene and camera scaled by 10^k for k = -4...7 (point-light intensities x s^2, so "
+             "the image is unchanged): per-pixel Z-test against scale 1, Sidak-corrected over "
+             "pixels and channels; passes when at least 99.75% of the tests pass")
+cases = []
+statuses = {("translate-1e8", "path"): "fail", ("translate-1e8", "whitted"): "fail",
+            ("emitters-1e8-1e-8", "radiosity"): "fail",
+            ("point-light-1e-4", "radiosity"): "known_limit", ("ior-1.0001-and-4", "whitted"): "known_limit"}
+for case in ["scale-sweep", "translate-1e8", "emitters-1e8-1e-8", "point-light-1e-4", "ior-1.0001-and-4"]:
+    for algorithm in ["path", "whitted", "radiosity"]:
+        status = statuses.get((case, algorithm), "pass")
+        detail = "worst: none" if status == "pass" else (
+            "run failed: /very/long/path/to/a/checkout/of/gibench/scenes/stress/" + "x" * 40 +
+            "/scale-base.json: shapes[2].vertices: expected at least one triangle with non-zero area"
+            if status == "fail" else
+            "one flat radiosity per patch cannot resolve a 1/r^3 peak 1e-4 wide: meshing bias by "
+            "design; choose an algorithm that evaluates direct light per pixel")
+        cases.append({"case": case, "family": "scale", "criterion": criterion + " (" + case + ")",
+                      "algorithm": algorithm, "status": status,
+                      "figure_name": "lowest fraction of pixel tests passing", "figure": 0.43,
+                      "threshold": ">= 0.9975", "detail": detail, "seconds": 1.7})
+summary = {s: sum(c["status"] == s for c in cases) for s in ["pass", "fail", "known_limit", "not_applicable"]}
+json.dump({"schema": "gibench-stress/1",
+           "provenance": {"code_version": "test", "host": "h", "cpu": "c", "hardware_threads": 2,
+                          "started_at": "2026-12-13T11:00:00Z"},
+           "mutate": False, "seed": 1, "total_seconds": 22.6, "summary": summary, "cases": cases},
+          open(sys.argv[1], "w"))
+PY
+run report "$work/m"
+check "report with stress.json exits 0" [ "$status" -eq 0 ]
+check "the stress banner counts the failures" grep -qF '5 of 15 stress rows fail. 2 are known limits' "$report"
+check "…and the ones that are not known limits" grep -qF '3 are not known limits: new findings' "$report"
+check "…and links docs/stress.md" grep -qF 'docs/stress.md"><code>docs/stress.md</code></a>' "$report"
+check "the criterion is stated once per case" [ "$(grep -o 'Sidak-corrected' "$report" | wc -l)" -eq 5 ]
+
 run report "$work/m" -o "$work/elsewhere/r.html"
 check "report -o exits 0" [ "$status" -eq 0 ]
 check "report -o writes the file" [ -s "$work/elsewhere/r.html" ]
@@ -110,8 +150,20 @@ browser() {
     --disable-dev-shm-usage \
     --user-data-dir="$profile" "$@" 2>>"$work/chromium.log"
 }
-verdict() {  # verdict FILE: the self-test's line from the dumped DOM
-  browser --dump-dom "file://$1#selftest" | grep -o '<pre id="selftest-result">SELFTEST [^<]*'
+verdict() {  # verdict FILE [WIDTH,HEIGHT]: the self-test's line from the dumped DOM
+  browser --window-size="${2:-1400,1000}" --dump-dom "file://$1#selftest" |
+    grep -o '<pre id="selftest-result">SELFTEST [^<]*'
+}
+# The failed checks of a verdict, one a line.
+failed_checks() {
+  sed 's/^<pre id="selftest-result">SELFTEST [A-Z]* //' <<<"$1" | python3 -c '
+import json, sys
+text = sys.stdin.read().replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"")
+try:
+    for c in json.loads(text).get("checks", []):
+        if not c["ok"]: print("  failed check:", c["name"], c["detail"])
+except ValueError:
+    print("  ", text[:2000])'
 }
 
 result=$(verdict "$report")
@@ -120,18 +172,51 @@ if echo "$result" | grep -q 'SELFTEST PASS'; then
 else
   failed=$((failed + 1))
   echo "FAIL: the page's self-test in Chromium"
-  echo "${result:-no verdict in the DOM (the script did not run to the end)}" |
-    sed 's/^<pre id="selftest-result">SELFTEST [A-Z]* //' | python3 -c '
-import json, sys
-text = sys.stdin.read().replace("&amp;", "&").replace("&lt;", "<").replace("&gt;", ">").replace("&quot;", "\"")
-try:
-    for c in json.loads(text).get("checks", []):
-        if not c["ok"]: print("  failed check:", c["name"], c["detail"])
-except ValueError:
-    print("  ", text[:2000])'
+  failed_checks "${result:-no verdict in the DOM (the script did not run to the end)}"
 fi
 result=$(verdict "$work/elsewhere/r.html")
 check "self-test passes for the report written elsewhere" contains "$result" "SELFTEST PASS"
+# A wide screen: the viewer grows with it and nothing scrolls sideways.
+result=$(verdict "$report" 2560,1440)
+check "self-test passes in a 2560 px window" contains "$result" "SELFTEST PASS"
+contains "$result" "SELFTEST PASS" || failed_checks "$result"
+
+# Each new control broken in a copy of the page: the self-test must fail, naming the
+# control's check (docs/report.md, "Tests"). broken NAME FIND REPLACE CHECK: FIND must occur
+# exactly once in the page.
+broken() {
+  local name=$1 find=$2 replace=$3 expect=$4 copy="$work/m/broken-$1.html"
+  if ! python3 - "$report" "$copy" "$find" "$replace" <<'PY'; then
+import sys
+page = open(sys.argv[1], encoding="utf-8").read()
+if page.count(sys.argv[3]) != 1:
+    sys.exit(1)
+open(sys.argv[2], "w", encoding="utf-8").write(page.replace(sys.argv[3], sys.argv[4]))
+PY
+    check "the $name code is where the negative check expects it" false
+    return
+  fi
+  result=$(verdict "$copy")
+  check "self-test fails with a broken $name" contains "$result" "SELFTEST FAIL"
+  check "…naming the check \"$expect\"" contains "$result" "\"name\":\"$expect\",\"ok\":false"
+}
+broken split 'this.setSplit(this.splitInput.checked);' 'void 0;' 'the split checkbox splits A | B'
+broken divider 'this.setSplitAt(q.x / canvas.width);' 'void 0;' 'dragging the divider moves it'
+broken flip-key "else if (event.key === 'f') this.setFlip(true);" "else if (event.key === 'f') void 0;" 'holding f flips A and B'
+broken flip-button "this.flipButton.addEventListener('pointerdown', () => this.setFlip(true));" '' 'the hold-to-flip button flips while pressed'
+broken compare 'this.setCompare(Number(this.compareSelect.value));' 'void 0;' 'the compare list chooses image B'
+broken error-kind 'this.setErrorKind(this.kindSelect.value);' 'void 0;' 'the error-map list shows the signed difference'
+broken diverging 'diverging((v / limit + 1) / 2)' 'diverging((1 - v / limit) / 2)' 'positive differences are red, negative blue'
+broken hover 'this.setHover(Math.floor(p.x), Math.floor(p.y));' 'void 0;' 'hovering names the pixel'
+broken crop 'this.setCrop(this.cropRect(drag.from, to));' 'void 0;' 'dragging with the crop tool defines the crop'
+broken crop-save "a.addEventListener('click', () => { a.href = canvas.toDataURL('image/png'); });" '' 'a crop saves as a PNG of its pixels'
+broken zoom-key "else if (event.key === '+' || event.key === '=') this.zoomBy(2);" "else if (event.key === '+' || event.key === '=') this.setExposure(this.exposure + 0.5);" 'key + zooms in, as the + button does'
+broken exposure-key "else if (event.key === 'e') this.setExposure(this.exposure + 0.5);" '' 'key e raises the exposure'
+broken stale-caption "if (!e.rgb) return e.label + ': ' + (e.note || 'no image');" "if (!e.rgb) return this.viewCaption.textContent;" 'a variant that could not run says why, without the stale caption'
+broken message-wrap 'const width = Math.max(x1 - x0 - 20, 40);' 'const width = 1e9;' 'its message fits the pane'
+broken labels 'if (boxes.some((b) => overlaps(b, box)) || points.some((q) => overlaps(q, box))) continue;' '' 'speed–accuracy labels of scene cornell-spheres do not overlap'
+broken stress-table 'table.stress td, table.stress th { overflow-wrap: anywhere; }' '' 'the robustness table fits the page'
+broken banner 'id="stress-banner"' 'id="banner"' 'the stress banner comes first and counts known limits and new failures'
 
 # The self-test must catch a broken page: a copy whose exposure control does nothing.
 handler='this.setExposure(Number(this.exposureInput.value));'

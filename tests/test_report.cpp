@@ -5,9 +5,11 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 
+#include "common/image_io.h"
 #include "common/input_error.h"
 #include "harness/matrix_runner.h"
 #include "reports/base64.h"
@@ -355,6 +357,85 @@ TEST(ReportHtml, EveryResultsStringIsEscaped) {
   EXPECT_EQ(html.find("//cdn"), std::string::npos);
 }
 
+std::vector<uint8_t> base64_decode(const std::string& text) {
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::vector<uint8_t> out;
+  uint32_t bits = 0;
+  int count = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    bits = (bits << 6) | static_cast<uint32_t>(alphabet.find(c));
+    count += 6;
+    if (count >= 8) {
+      count -= 8;
+      out.push_back(static_cast<uint8_t>((bits >> count) & 0xff));
+    }
+  }
+  return out;
+}
+
+// The viewer's per-pixel standard error of a variant (docs/report.md, "Per-pixel standard
+// error"): the standard deviation over the seeds' images of each pixel's RGB mean.
+TEST_F(ReportFolderTest, SigmaIsTheSpreadOverSeedsOfTheRgbMean) {
+  const json config = {{"format", 1},
+                       {"name", "tiny"},
+                       {"scenes", {std::string(GIBENCH_SCENES_DIR) + "/cornell-spheres.json"}},
+                       {"resolution", {8, 8}},
+                       {"algorithms", {{{"name", "path"}}}},
+                       {"budgets", {{{"samples", 2}}}},
+                       {"seeds", {1, 2}},
+                       {"reference", {{"samples", 16}}}};
+  MatrixOptions options;
+  options.out = root_ / "out";
+  options.store = root_ / "store";
+  run_matrix(parse_matrix_config(config, "tiny.json", root_), options);
+  const ReportData data = load_report_data(root_ / "out");
+  const SceneImages images =
+      load_scene_images(data, 0, root_ / "out", root_ / "out" / "report-files");
+  ASSERT_EQ(images.by_budget.size(), 1u);
+  const ViewerImage& image = images.by_budget[0][0];
+  ASSERT_TRUE(image.problem.empty()) << image.problem;
+  EXPECT_EQ(image.sigma_seeds, 2u);
+  EXPECT_TRUE(image.sigma_problem.empty());
+  const std::vector<uint8_t> bytes = base64_decode(image.sigma_half_base64);
+  ASSERT_EQ(bytes.size(), 2u * 8u * 8u);
+  std::vector<FloatImage> seeds;
+  for (const ReportCell* cell : data.group(0, "path", 0))
+    seeds.push_back(read_image(data.folder / cell->exr));
+  ASSERT_EQ(seeds.size(), 2u);
+  size_t spread = 0;
+  for (size_t p = 0; p < 64; ++p) {
+    double m[2];
+    for (size_t k = 0; k < 2; ++k) {
+      const size_t stride = seeds[k].channel_names.size();
+      m[k] = (double{seeds[k].pixels[p * stride]} + seeds[k].pixels[p * stride + 1] +
+              seeds[k].pixels[p * stride + 2]) /
+             3.0;
+    }
+    const double expected = std::abs(m[0] - m[1]) / std::sqrt(2.0);  // s of two values
+    const float got = half_to_float(static_cast<uint16_t>(bytes[2 * p] | (bytes[2 * p + 1] << 8)));
+    EXPECT_NEAR(got, expected, 1e-3 * expected + 1e-7) << "pixel " << p;
+    spread += expected > 0.0;
+  }
+  EXPECT_GT(spread, 0u);  // two seeds of a path tracer differ somewhere
+
+  // One seed: σ is not known, and the page data says why.
+  ReportData one = data;
+  one.cells.erase(std::remove_if(one.cells.begin(), one.cells.end(),
+                                 [](const ReportCell& c) { return c.seed == 2; }),
+                  one.cells.end());
+  for (ReportScene& scene : one.scenes) {
+    scene.cells.clear();
+    for (size_t i = 0; i < one.cells.size(); ++i)
+      if (one.cells[i].scene_index == 0) scene.cells.push_back(i);
+  }
+  const ViewerImage lone =
+      load_scene_images(one, 0, root_ / "out", root_ / "out" / "report-files").by_budget[0][0];
+  EXPECT_TRUE(lone.sigma_half_base64.empty());
+  EXPECT_EQ(lone.sigma_seeds, 1u);
+  EXPECT_NE(lone.sigma_problem.find("one seed"), std::string::npos) << lone.sigma_problem;
+}
+
 // A real tiny matrix: the report embeds the reference and one image per variant and budget,
 // copies the reference beside the report, and every href it writes resolves to a file,
 // wherever the report is written.
@@ -412,6 +493,7 @@ TEST_F(ReportFolderTest, StressResultsBecomeTheRobustnessSection) {
   const fs::path folder = root_ / "out";
   EXPECT_TRUE(load_report_data(folder).stress.is_null());
   EXPECT_EQ(robustness_section(load_report_data(folder)), "");
+  EXPECT_EQ(robustness_banner(load_report_data(folder), ""), "");
   const json stress = {
       {"schema", "gibench-stress/1"},
       {"summary", {{"pass", 1}, {"fail", 1}, {"known_limit", 0}, {"not_applicable", 0}}},
@@ -430,6 +512,15 @@ TEST_F(ReportFolderTest, StressResultsBecomeTheRobustnessSection) {
          {"detail", "leak"}}}}};
   std::ofstream(folder / "stress.json") << stress.dump();
   const std::string section = robustness_section(load_report_data(folder));
+  const std::string banner = robustness_banner(load_report_data(folder), "");
+  EXPECT_NE(banner.find("1 of 2 stress rows fails. 0 are known limits"), std::string::npos)
+      << banner;
+  EXPECT_NE(banner.find("1 is not a known limit: new findings"), std::string::npos) << banner;
+  EXPECT_NE(banner.find("<code>docs/stress.md</code>"), std::string::npos);
+  EXPECT_EQ(banner.find("<a href=\"docs"), std::string::npos);
+  EXPECT_NE(robustness_banner(load_report_data(folder), "../docs/stress.md")
+                .find("<a href=\"../docs/stress.md\">"),
+            std::string::npos);
   EXPECT_NE(section.find("scale-sweep"), std::string::npos);
   EXPECT_NE(section.find("mean radiance: 59.6"), std::string::npos);
   EXPECT_EQ(section.find(kInjection), std::string::npos);

@@ -79,6 +79,7 @@ function logLogPlot(canvas, spec) {
 
   // Where each point landed, for the readout under the plot.
   const positions = [];
+  const labels = [];
   canvas.plotPoints = positions;
   ctx.save();
   ctx.beginPath();
@@ -128,14 +129,11 @@ function logLogPlot(canvas, spec) {
         ctx.fillStyle = series.colour;
         ctx.fill();
       }
-      if (p.label) {
-        ctx.fillStyle = '#333333';
-        ctx.font = '10px sans-serif';
-        ctx.textAlign = 'left';
-        ctx.fillText(p.label, px(p.x) + 5, py(p.y) - 6);
-      }
+      if (p.label) labels.push({text: p.label, x: px(p.x), y: py(p.y)});
     }
   }
+  placeLabels(canvas, ctx, labels, {left: margin.left, top: margin.top, right: w - margin.right,
+                                    bottom: h - margin.bottom});
   if (spec.front && spec.front.length > 0) {
     // The Pareto front as a staircase: below and left of it nothing was measured.
     ctx.strokeStyle = '#000000';
@@ -160,9 +158,49 @@ function logLogPlot(canvas, spec) {
   ctx.restore();
 }
 
+// Point labels placed so that none overlaps another label or a point: each tries eight
+// places around its point and is left out when none is free (the readout still names every
+// point). canvas.labelBoxes records what was drawn, canvas.labelsLeftOut what was not.
+function placeLabels(canvas, ctx, labels, area) {
+  ctx.font = '10px sans-serif';
+  ctx.textAlign = 'left';
+  ctx.textBaseline = 'alphabetic';
+  const boxes = [];
+  const points = labels.map((l) => ({left: l.x - 4, right: l.x + 4, top: l.y - 4, bottom: l.y + 4}));
+  const overlaps = (a, b) => a.left < b.right && b.left < a.right && a.top < b.bottom && b.top < a.bottom;
+  let leftOut = 0;
+  for (const label of labels) {
+    const w = ctx.measureText(label.text).width, h = 10;
+    const places = [[6, -6], [6, 12], [-6 - w, -6], [-6 - w, 12], [-w / 2, -9], [-w / 2, 17],
+                    [8, 3], [-8 - w, 3]];
+    let placed = null;
+    for (const [dx, dy] of places) {
+      const box = {left: label.x + dx, right: label.x + dx + w, top: label.y + dy - h + 1,
+                   bottom: label.y + dy + 2, text: label.text};
+      if (box.left < area.left || box.right > area.right || box.top < area.top ||
+          box.bottom > area.bottom) continue;
+      if (boxes.some((b) => overlaps(b, box)) || points.some((q) => overlaps(q, box))) continue;
+      placed = box;
+      break;
+    }
+    if (!placed) {
+      leftOut++;
+      continue;
+    }
+    boxes.push(placed);
+    ctx.fillStyle = '#333333';
+    ctx.fillText(label.text, placed.left, placed.bottom - 2);
+  }
+  canvas.labelBoxes = boxes;
+  canvas.labelsLeftOut = leftOut;
+}
+
 // Hovering a plot names the nearest point's values below it (within 12 pixels).
 function attachReadout(canvas) {
-  const readout = element('div', {class: 'readout'}, 'hover a point for its values');
+  const leftOut = canvas.labelsLeftOut || 0;
+  const readout = element('div', {class: 'readout'}, 'hover a point for its values' +
+      (leftOut ? ' (' + leftOut + (leftOut === 1 ? ' label' : ' labels') +
+                 ' left out where it would overlap)' : ''));
   canvas.insertAdjacentElement('afterend', readout);
   canvas.addEventListener('mousemove', (event) => {
     const box = canvas.getBoundingClientRect();
@@ -205,7 +243,7 @@ function drawPlot(canvas, scene) {
       if (!byVariant.has(p.variant)) byVariant.set(p.variant, []);
       const below = p.rel_mse < scene.noise_tie_below;
       byVariant.get(p.variant).push({
-        x: p.seconds, y: p.rel_mse, label: p.budget, hollow: below,
+        x: p.seconds, y: p.rel_mse, label: label(p.variant) + ' ' + p.budget, hollow: below,
         info: label(p.variant) + ' at ' + p.budget + ': ' + formatNumber(p.seconds) +
               ' s, relMSE ' + formatNumber(p.rel_mse) + ' (mean of ' + p.seeds + ' seeds)' +
               (p.pareto ? ', on the Pareto front' : '') + floorNote(below),
