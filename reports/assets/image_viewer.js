@@ -552,7 +552,9 @@ class Viewer {
           : label + ': relMSE per pixel, (I − R)² / (R² + ε) over R, G, B; mean ',
       diff: label + ': signed difference I − R of the RGB mean; mean ',
       z: label + ': Z of the RGB mean, σ over ' + this.entry(k).sigmaSeeds + ' seeds (' +
-         (this.entry(k).sigmaSeeds - 1) + ' degrees of freedom: heavy-tailed, roughly Student t); mean ',
+         (this.entry(k).sigmaSeeds - 1) + ' degrees of freedom: heavy-tailed, roughly Student t; ' +
+         'with few seeds of a firefly-prone estimator most pixels lie below their mean with σ ' +
+         'underestimated, so Z leans negative without bias); mean ',
     }[this.errorKind];
     this.errorCaption.textContent = text + formatNumber(mean) + ' (from half floats)' +
                                     (this.split ? '; split like the image' : '');
@@ -680,7 +682,7 @@ class Viewer {
       }
       for (let c = 0; c < 3; c++) tr.appendChild(element('td', {class: 'num'}, formatNumber(e.rgb[3 * p + c])));
       let sigma = 'not known', rel = '—', diff = '—', z = '—';
-      const fact = {label: e.label};
+      const fact = {label: e.label, seeds: e.sigmaSeeds};
       if (k === 0) {
         if (e.variance) {
           sigma = '±' + [0, 1, 2].map((c) => formatNumber(Math.sqrt(Math.max(e.variance[3 * p + c], 0))))
@@ -716,7 +718,8 @@ class Viewer {
       if (f.z === undefined || !isFinite(f.z)) return f.label + '\'s σ is not known, so whether its ' +
                                                      'difference exceeds its noise cannot be said';
       return f.label + ' is ' + Math.abs(f.z).toFixed(1) + ' σ from the reference' +
-             (Math.abs(f.z) < 2 ? ' (within its noise)' : '');
+             (Math.abs(f.z) < 2 ? ' (within its noise)' : '') +
+             (f.seeds < 8 ? ' (σ from ' + f.seeds + ' seeds: a rough estimate)' : '');
     };
     const fa = facts.get(a), fb = facts.get(b);
     if (fa && fb && a !== b) {
