@@ -352,6 +352,10 @@ class Viewer {
   }
   setExposure(stops) {
     this.exposure = Math.min(Math.max(stops, -10), 10);
+    // Tone-mapped images are kept for the current exposure only (a slider drag would keep
+    // one set per step otherwise).
+    for (const key of Array.from(this.cache.keys()))
+      if (key.startsWith('image/') && !key.endsWith('/' + this.exposure)) this.cache.delete(key);
     this.exposureInput.value = String(this.exposure);
     this.exposureOutput.textContent = (this.exposure >= 0 ? '+' : '') +
                                       this.exposure.toFixed(2) + ' EV';
