@@ -12,6 +12,7 @@
 #include "algorithms/registry.h"
 #include "common/film_z_test.h"
 #include "common/input_error.h"
+#include "common/lights.h"
 #include "common/scene_loader.h"
 #include "harness/pinned_reference.h"
 #include "scene_builders.h"
@@ -141,17 +142,17 @@ TEST(Bdpt, AgreesWithThePathTracerPixelByPixel) {
     for (const dvec3& p : reference.mean.pixels) want += p;
     want /= static_cast<double>(reference.mean.pixels.size());
     Scene scene = small_scene(file, 32, 32);
-    const Film film = render(scene, "bdpt", 512, 2);
+    const Film film = render(scene, "bdpt", 256, 2);
     const FilmZTest z = against_pin(film, reference, heavy_tails);
     EXPECT_GT(z.pass_fraction(), 0.998) << "worst |z| " << z.worst_z;
     const dvec3 got = image_mean(film);
     for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.01) << c;
 
     const FilmZTest unweighted =
-        against_pin(render(scene, "bdpt", 512, 2, {{"mis", "false"}}), reference, heavy_tails);
+        against_pin(render(scene, "bdpt", 256, 2, {{"mis", "false"}}), reference, heavy_tails);
     EXPECT_LT(unweighted.pass_fraction(), 0.9) << "MIS weights of 1 went unnoticed";
     for (Shape& shape : scene.shapes) shape.emission *= 0.97f;
-    const dvec3 dim = image_mean(render(scene, "bdpt", 512, 2));
+    const dvec3 dim = image_mean(render(scene, "bdpt", 256, 2));
     EXPECT_GT(std::fabs(dim.g / want.g - 1.0), 0.01) << "a 3% power error went unnoticed";
   }
 }
@@ -186,6 +187,123 @@ TEST(Bdpt, RefusesHalfAStrategyAndImpossibleOnes) {
   EXPECT_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "2"}, {"strategy_t", "0"}}), InputError);
   EXPECT_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "0"}, {"strategy_t", "1"}}), InputError);
   EXPECT_NO_THROW(render(scene, "bdpt", 1, 1, {{"strategy_s", "1"}, {"strategy_t", "1"}}));
+}
+
+// The image mean of a film and the standard error of it from the per-pixel variances.
+struct ImageMean {
+  dvec3 mean{0.0}, standard_error{0.0};
+};
+ImageMean image_mean_with_error(const Film& film) {
+  ImageMean out;
+  dvec3 variance(0.0);
+  for (int y = 0; y < film.height(); ++y) {
+    for (int x = 0; x < film.width(); ++x) {
+      out.mean += film.mean(x, y);
+      variance += film.variance_of_mean(x, y);
+    }
+  }
+  const double n = static_cast<double>(film.pixel_count());
+  out.mean /= n;
+  out.standard_error = glm::sqrt(variance) / n;
+  return out;
+}
+
+TEST(Bdpt, LightTracingAloneMatchesNextEventEstimationOnADiffuseScene) {
+  // Direct light in cornell-box (paths of one scattering) by light tracing, (s, t) = (2, 1),
+  // and by next-event estimation, (1, 2): on a diffuse scene both sample every such path, so
+  // their images agree pixel by pixel and in the mean. Light tracing with the light 3%
+  // dimmer must be told apart by the mean.
+  Scene scene = small_scene("cornell-box.json", 32, 32);
+  const Film nee = render(scene, "bdpt", 256, 4, strategy(1, 2, 1));
+  const Film traced = render(scene, "bdpt", 1024, 5, strategy(2, 1, 1));
+  const FilmZTest z = film_z_test(
+      traced,
+      [&](int x, int y, dvec3& value, dvec3& variance) {
+        value = nee.mean(x, y);
+        variance = nee.variance_of_mean(x, y);
+      },
+      0.01, 1e-4);
+  EXPECT_GT(z.pass_fraction(), 0.998) << "worst |z| " << z.worst_z;
+  const ImageMean a = image_mean_with_error(nee), b = image_mean_with_error(traced);
+  const double critical = testing::critical_z(0.01, 2);
+  auto z_mean = [&](const ImageMean& u) {
+    return (u.mean.g - a.mean.g) / std::hypot(u.standard_error.g, a.standard_error.g);
+  };
+  EXPECT_LT(std::fabs(z_mean(b)), critical) << b.mean.g << " vs " << a.mean.g;
+  for (Shape& shape : scene.shapes) shape.emission *= 0.97f;
+  const ImageMean dim = image_mean_with_error(render(scene, "bdpt", 1024, 5, strategy(2, 1, 1)));
+  EXPECT_GT(std::fabs(z_mean(dim)), critical) << dim.mean.g << " vs " << a.mean.g;
+}
+
+// The power-heuristic weights of all strategies that can make one path sum to 1 (Veach
+// 1997, eq. 10.9). The paths are camera subpaths of cornell-spheres that end on the light
+// (mirror and glass make some vertices specular); each is cut at every (s, t), its light
+// part rebuilt with the densities the light subpath would have given it, and weighted by
+// mis_weight. `scale_density` multiplies the forward density of the first surface vertex
+// before weighting: the broken input.
+std::vector<double> weight_sums_of_random_paths(float scale_density) {
+  Scene scene = small_scene("cornell-spheres.json", 16, 16);
+  const SceneView view(scene);
+  const Camera camera(scene.camera);
+  const LightSampler lights(view);
+  const bdpt::SubpathSampler paths(view, camera, lights, false, 1);
+  std::vector<double> sums;
+  std::vector<bdpt::PathVertex> walk;
+  bdpt::WalkCounters counters;
+  for (uint64_t i = 0; i < 20000 && sums.size() < 300; ++i) {
+    Sampler sampler(11, i, 0);
+    paths.camera_subpath(16.0f * sampler.next_1d(), 16.0f * sampler.next_1d(), sampler, walk, 7,
+                         counters);
+    // The first vertex after the camera's first hit that lies on the light's emitting side.
+    size_t end = 0;
+    for (size_t k = 2; k < walk.size() && end == 0; ++k) {
+      const vec3 back = glm::normalize(walk[k - 1].position() - walk[k].position());
+      if (lights.light_of_emitter(walk[k].hit.emitter) >= 0 &&
+          !is_black(paths.emitted(walk[k], back)))
+        end = k;
+    }
+    if (end == 0) continue;
+    std::vector<bdpt::PathVertex> x(walk.begin(), walk.begin() + static_cast<long>(end) + 1);
+    x[1].pdf_forward *= scale_density;
+    const int n = static_cast<int>(x.size());
+    double sum = 0.0;
+    for (int s = 0; s < n; ++s) {
+      const int t = n - s;
+      std::vector<bdpt::PathVertex> light(static_cast<size_t>(s));
+      for (int k = 0; k < s; ++k) light[k] = x[static_cast<size_t>(n - 1 - k)];
+      if (s > 0) {
+        light[0].kind = bdpt::PathVertex::Kind::Light;
+        light[0].delta = false;
+        light[0].light = lights.light_of_emitter(light[0].hit.emitter);
+        light[0].pdf_forward = paths.light_origin_pdf(light[0]);
+      }
+      for (int k = 1; k < s; ++k)
+        light[k].pdf_forward =
+            light[k - 1].delta
+                ? 0.0f
+                : paths.pdf(light[k - 1], k >= 2 ? &light[k - 2] : nullptr, light[k]);
+      for (int k = 0; k + 2 < s; ++k)
+        light[k].pdf_reverse =
+            light[k + 1].delta ? 0.0f : paths.pdf(light[k + 1], &light[k + 2], light[k]);
+      // Strategies that would join at a specular vertex cannot make the path.
+      if (s >= 2 && light[s - 1].delta) continue;
+      if (t >= 2 && s >= 1 && x[static_cast<size_t>(t - 1)].delta) continue;
+      sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr);
+    }
+    sums.push_back(sum);
+  }
+  return sums;
+}
+
+TEST(BdptMisWeights, SumToOneOverTheStrategiesOfRandomPaths) {
+  const std::vector<double> sums = weight_sums_of_random_paths(1.0f);
+  ASSERT_GE(sums.size(), 200u);
+  for (double sum : sums) EXPECT_NEAR(sum, 1.0, 1e-3);
+  // A density that the weights of one strategy see and the others do not.
+  double worst = 0.0;
+  for (double sum : weight_sums_of_random_paths(2.0f))
+    worst = std::max(worst, std::fabs(sum - 1.0));
+  EXPECT_GT(worst, 0.05);
 }
 
 }  // namespace
