@@ -15,6 +15,7 @@
 #include "common/lights.h"
 #include "common/scene_loader.h"
 #include "harness/pinned_reference.h"
+#include "harness/render_job.h"
 #include "scene_builders.h"
 #include "statistical_checks.h"
 
@@ -40,11 +41,11 @@ Scene furnace(float albedo) {
   return scene;
 }
 
+// The scene at another resolution as the harness renders it (and the pins were made): the
+// field of view kept, the horizontal extent following the aspect ratio.
 Scene small_scene(const std::string& file, int width, int height) {
-  Scene scene = load_scene(std::string(GIBENCH_SCENES_DIR) + "/" + file);
-  scene.camera.width = width;
-  scene.camera.height = height;
-  return scene;
+  return load_scene_for_render(std::string(GIBENCH_SCENES_DIR) + "/" + file,
+                               std::make_pair(width, height));
 }
 
 std::map<std::string, std::string> strategy(int s, int t, int max_bounces) {
@@ -304,6 +305,29 @@ TEST(BdptMisWeights, SumToOneOverTheStrategiesOfRandomPaths) {
   for (double sum : weight_sums_of_random_paths(2.0f))
     worst = std::max(worst, std::fabs(sum - 1.0));
   EXPECT_GT(worst, 0.05);
+}
+
+TEST(Bdpt, RendersThePointLightCausticOfTheSppmPin) {
+  // caustic-point's pin comes from SPPM (10^9 photons): the point light's caustic through the
+  // glass sphere, which the path tracer cannot render. BDPT reaches it by light tracing and
+  // joins at the floor. Measured: every pixel test passes, image mean within 0.05%. A 3%
+  // dimmer light must fail the image mean, weights of 1 the pixel test.
+  const Reference reference = pin("caustic-point.json");
+  Scene scene = small_scene("caustic-point.json", 32, 32);
+  dvec3 want(0.0);
+  for (const dvec3& p : reference.mean.pixels) want += p;
+  want /= static_cast<double>(reference.mean.pixels.size());
+  const Film film = render(scene, "bdpt", 256, 2);
+  const FilmZTest z = against_pin(film, reference, false);
+  EXPECT_GT(z.pass_fraction(), 0.998) << "worst |z| " << z.worst_z;
+  const dvec3 got = image_mean(film);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.01) << c;
+  EXPECT_LT(against_pin(render(scene, "bdpt", 256, 2, {{"mis", "false"}}), reference, false)
+                .pass_fraction(),
+            0.9);
+  for (PointLight& light : scene.point_lights) light.intensity *= 0.97f;
+  const dvec3 dim = image_mean(render(scene, "bdpt", 256, 2));
+  EXPECT_GT(std::fabs(dim.g / want.g - 1.0), 0.01) << "a 3% power error went unnoticed";
 }
 
 }  // namespace
