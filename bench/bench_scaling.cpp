@@ -61,8 +61,14 @@ void ThreadScaling(benchmark::State& state, const char* algorithm_name, const ch
   state.counters["seconds_1_thread"] = one / static_cast<double>(state.iterations());
   state.counters["seconds_2_threads"] = two / static_cast<double>(state.iterations());
   state.counters["speedup"] = one / two;
+  // Camera samples (pixel × pass) per second on two threads: BDPT's and MLT's rates are
+  // compared with other renderers' in these units (docs/performance.md).
+  const double samples = static_cast<double>(passes) * scene.camera.width * scene.camera.height;
+  state.counters["samples_per_second_2_threads"] =
+      samples * static_cast<double>(state.iterations()) / two;
 }
 BENCHMARK_CAPTURE(ThreadScaling, path, "path", "")->UseManualTime()->Iterations(5);
+BENCHMARK_CAPTURE(ThreadScaling, bdpt, "bdpt", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, whitted, "whitted", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, photon, "photon", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, sppm, "sppm", "")->UseManualTime()->Iterations(5);

@@ -164,6 +164,10 @@ gibench_add_fault(NAME sppm_density SOURCE algorithms/photon/sppm.cpp
   LINE "      const dvec3 estimate = state.direct / n + state.flux / (n * area);"
   REPLACEMENT "      const dvec3 estimate = state.direct / n + 0.97 * state.flux / (n * area);"
   EXPECT sppm-furnace-rho09:image_mean)
+gibench_add_fault(NAME bdpt_mis_weight SOURCE algorithms/bdpt/mis_weight.cpp
+  LINE "  return 1.0f / (1.0f + sum);"
+  REPLACEMENT "  return 1.0f / (1.0f + 0.9f * sum);"
+  EXPECT bdpt-cornell-box:image_mean bdpt-caustic-point:image_mean)
 gibench_add_fault(NAME radiosity_progressive_reflectance
   SOURCE algorithms/radiosity/progressive_solver.cpp
   LINE "      const Color gain = hierarchy_.patch_albedo(j) * (share / hierarchy_.patch_area(j));"
