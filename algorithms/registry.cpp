@@ -1,6 +1,7 @@
 #include "algorithms/registry.h"
 
 #include "algorithms/bdpt/bidirectional_path_tracer.h"
+#include "algorithms/mlt/metropolis_light_transport.h"
 #include "algorithms/path/path_tracer.h"
 #include "algorithms/photon/photon_mapper.h"
 #include "algorithms/photon/sppm.h"
@@ -26,6 +27,7 @@ const std::vector<AlgorithmEntry>& algorithm_table() {
       {&PhotonMapper::info, &make<PhotonMapper>},
       {&StochasticProgressivePhotonMapper::info, &make<StochasticProgressivePhotonMapper>},
       {&BidirectionalPathTracer::info, &make<BidirectionalPathTracer>},
+      {&MetropolisLightTransport::info, &make<MetropolisLightTransport>},
   };
   return table;
 }

@@ -21,7 +21,7 @@ namespace {
 // Passes per timed render, chosen so one render takes a few tenths of a second.
 int passes_for(const std::string& algorithm) {
   if (algorithm == "photon") return 1;
-  if (algorithm == "sppm") return 4;
+  if (algorithm == "sppm" || algorithm == "mlt") return 4;
   return 8;
 }
 
@@ -69,6 +69,7 @@ void ThreadScaling(benchmark::State& state, const char* algorithm_name, const ch
 }
 BENCHMARK_CAPTURE(ThreadScaling, path, "path", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, bdpt, "bdpt", "")->UseManualTime()->Iterations(5);
+BENCHMARK_CAPTURE(ThreadScaling, mlt, "mlt", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, whitted, "whitted", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, photon, "photon", "")->UseManualTime()->Iterations(5);
 BENCHMARK_CAPTURE(ThreadScaling, sppm, "sppm", "")->UseManualTime()->Iterations(5);

@@ -15,6 +15,7 @@ add_library(gibench_common STATIC
   metrics.cpp
   nearest_name.cpp
   obj_mesh.cpp
+  primary_samples.cpp
   output_folder.cpp
   sampling.cpp
   scene.cpp

@@ -2,27 +2,34 @@
 
 namespace gibench {
 
-SplatPass::SplatPass(int width, int height)
+SplatPass::SplatPass(int width, int height, size_t lists)
     : width_(width),
       height_(height),
-      tiles_x_((width + kTileSize - 1) / kTileSize),
       own_(static_cast<size_t>(width) * static_cast<size_t>(height), Color(0.0f)),
-      tile_splats_(static_cast<size_t>(tiles_x_) *
-                   static_cast<size_t>((height + kTileSize - 1) / kTileSize)) {}
+      lists_(lists) {}
+
+size_t SplatPass::tile_lists(int width, int height) {
+  return static_cast<size_t>((width + kTileSize - 1) / kTileSize) *
+         static_cast<size_t>((height + kTileSize - 1) / kTileSize);
+}
+
+size_t SplatPass::tile_list(const Tile& tile, int width) {
+  const size_t tiles_x = static_cast<size_t>((width + kTileSize - 1) / kTileSize);
+  return static_cast<size_t>(tile.y0 / kTileSize) * tiles_x +
+         static_cast<size_t>(tile.x0 / kTileSize);
+}
 
 void SplatPass::begin() {
   std::fill(own_.begin(), own_.end(), Color(0.0f));
-  for (auto& list : tile_splats_) list.clear();
+  for (auto& list : lists_) list.clear();
 }
 
-void SplatPass::splat(const Tile& tile, int x, int y, const Color& value) {
-  const size_t t = static_cast<size_t>(tile.y0 / kTileSize) * static_cast<size_t>(tiles_x_) +
-                   static_cast<size_t>(tile.x0 / kTileSize);
-  tile_splats_[t].push_back({static_cast<uint32_t>(index(x, y)), value});
+void SplatPass::splat(size_t list, int x, int y, const Color& value) {
+  lists_[list].push_back({static_cast<uint32_t>(index(x, y)), value});
 }
 
 void SplatPass::finish(Film& film) {
-  for (const auto& list : tile_splats_)
+  for (const auto& list : lists_)
     for (const Splat& s : list) own_[s.pixel] += s.value;
   for (int y = 0; y < height_; ++y)
     for (int x = 0; x < width_; ++x) film.add_sample(x, y, own_[index(x, y)]);
@@ -30,7 +37,7 @@ void SplatPass::finish(Film& film) {
 
 uint64_t SplatPass::splats_this_pass() const {
   uint64_t n = 0;
-  for (const auto& list : tile_splats_) n += list.size();
+  for (const auto& list : lists_) n += list.size();
   return n;
 }
 

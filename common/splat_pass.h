@@ -13,8 +13,9 @@
 // pass correlated. An algorithm using this therefore adds exactly one sample per pixel per
 // pass.
 //
-// Tiles record their splats in their own lists, and the lists are added in tile order when
-// the pass ends, so the image does not depend on how threads took the tiles.
+// Each unit of work (an image tile, a Markov chain) records its splats in its own list, and
+// the lists are added in list order when the pass ends, so the image does not depend on how
+// threads took the work.
 #pragma once
 
 #include <cstdint>
@@ -28,16 +29,20 @@ namespace gibench {
 
 class SplatPass {
  public:
-  SplatPass(int width, int height);
+  // `lists`: one per unit of work; tile_lists(width, height) for a loop over tiles.
+  SplatPass(int width, int height, size_t lists);
+  static size_t tile_lists(int width, int height);
+  // The list of `tile` in an image `width` pixels wide.
+  static size_t tile_list(const Tile& tile, int width);
 
   // Clears every pixel's own value and every tile's splats.
   void begin();
   // The pixel's own value of this pass; only the thread holding the pixel's tile writes it.
   Color& own(int x, int y) { return own_[index(x, y)]; }
-  // Adds `value` to pixel (x, y), recorded in the list of `tile` (the tile being rendered by
-  // the calling thread, which alone writes that list).
-  void splat(const Tile& tile, int x, int y, const Color& value);
-  // Adds every pixel's own value plus its splats, summed in tile order, to `film` as one
+  // Adds `value` to pixel (x, y), recorded in list `list` (the calling thread's unit of
+  // work, which alone writes that list).
+  void splat(size_t list, int x, int y, const Color& value);
+  // Adds every pixel's own value plus its splats, summed in list order, to `film` as one
   // sample.
   void finish(Film& film);
 
@@ -51,9 +56,9 @@ class SplatPass {
   size_t index(int x, int y) const {
     return static_cast<size_t>(y) * static_cast<size_t>(width_) + static_cast<size_t>(x);
   }
-  int width_, height_, tiles_x_;
+  int width_, height_;
   std::vector<Color> own_;
-  std::vector<std::vector<Splat>> tile_splats_;
+  std::vector<std::vector<Splat>> lists_;
 };
 
 }  // namespace gibench

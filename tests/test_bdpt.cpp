@@ -1,9 +1,14 @@
 // Bidirectional path tracing (algorithms/bdpt/, Veach 1997, ch. 10) against closed forms and
-// the path tracer: every strategy alone and the MIS combination. Each statistical check is
-// paired with a deliberately broken input that it must reject.
+// the path tracer: every strategy alone and the MIS combination; and Metropolis light
+// transport (algorithms/mlt/), which runs on the same bidirectional sample. Each statistical check
+// is paired with a deliberately broken input that it must reject.
 #include <gtest/gtest.h>
 
+#include <tbb/global_control.h>
+
 #include <cmath>
+#include <map>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -236,6 +241,44 @@ TEST(Bdpt, LightTracingAloneMatchesNextEventEstimationOnADiffuseScene) {
   EXPECT_GT(std::fabs(z_mean(dim)), critical) << dim.mean.g << " vs " << a.mean.g;
 }
 
+TEST(Bdpt, EveryStrategyOfTwoScatteringsAgreesWithNextEventEstimation) {
+  // On the diffuse cornell-box every strategy (s, t) with s + t = 4 samples every path of two
+  // scatterings, so each alone, unweighted, must agree (pixel by pixel where its variance is
+  // finite) with next-event
+  // estimation (1, 3), the path tracer's own estimator of those paths. Light tracing (3, 1)
+  // is the noisiest and gets more passes. The 3% dimmer light must be told apart by the mean.
+  Scene scene = small_scene("cornell-box.json", 24, 24);
+  const Film nee = render(scene, "bdpt", 512, 4, strategy(1, 3, 2));
+  const ImageMean reference = image_mean_with_error(nee);
+  const double critical = testing::critical_z(0.01, 4);
+  for (int s : {0, 2, 3}) {
+    const int t = 4 - s;
+    SCOPED_TRACE("s = " + std::to_string(s) + ", t = " + std::to_string(t));
+    const Film film = render(scene, "bdpt", s == 0 ? 8192 : 2048, 5, strategy(s, t, 2));
+    const FilmZTest z = film_z_test(
+        film,
+        [&](int x, int y, dvec3& value, dvec3& variance) {
+          value = nee.mean(x, y);
+          variance = nee.variance_of_mean(x, y);
+        },
+        0.01, 1e-4);
+    // The join (2, 2) alone carries G's 1/d² unweighted: near the room's edges its per-pixel
+    // variance is unbounded and its sample variance unreliable, so it is judged by the mean.
+    if (s != 2) {
+      EXPECT_GT(z.pass_fraction(), 0.998) << "worst |z| " << z.worst_z;
+    }
+    const ImageMean got = image_mean_with_error(film);
+    const double z_mean = (got.mean.g - reference.mean.g) /
+                          std::hypot(got.standard_error.g, reference.standard_error.g);
+    EXPECT_LT(std::fabs(z_mean), critical) << got.mean.g << " vs " << reference.mean.g;
+  }
+  for (Shape& shape : scene.shapes) shape.emission *= 0.97f;
+  const ImageMean dim = image_mean_with_error(render(scene, "bdpt", 512, 5, strategy(1, 3, 2)));
+  EXPECT_GT(std::fabs(dim.mean.g - reference.mean.g) /
+                std::hypot(dim.standard_error.g, reference.standard_error.g),
+            critical);
+}
+
 // The power-heuristic weights of all strategies that can make one path sum to 1 (Veach
 // 1997, eq. 10.9). The paths are camera subpaths of cornell-spheres that end on the light
 // (mirror and glass make some vertices specular); each is cut at every (s, t), its light
@@ -328,6 +371,97 @@ TEST(Bdpt, RendersThePointLightCausticOfTheSppmPin) {
   for (PointLight& light : scene.point_lights) light.intensity *= 0.97f;
   const dvec3 dim = image_mean(render(scene, "bdpt", 256, 2));
   EXPECT_GT(std::fabs(dim.g / want.g - 1.0), 0.01) << "a 3% power error went unnoticed";
+}
+
+// Metropolis light transport (algorithms/mlt/) over the same bidirectional sample.
+struct MltRun {
+  Film film{1, 1};
+  nlohmann::json stats;
+};
+MltRun render_mlt(const Scene& scene, int passes, uint64_t seed,
+                  const std::map<std::string, std::string>& settings = {}, int threads = 0) {
+  std::unique_ptr<tbb::global_control> limit;
+  if (threads > 0)
+    limit = std::make_unique<tbb::global_control>(tbb::global_control::max_allowed_parallelism,
+                                                  static_cast<size_t>(threads));
+  const AlgorithmEntry& entry = find_algorithm("mlt");
+  const SceneView view(scene);
+  auto a = entry.create();
+  a->prepare(view, Settings::resolve(entry.info().settings, settings, "mlt"), seed);
+  MltRun run;
+  run.film = Film(scene.camera.width, scene.camera.height);
+  a->advance(run.film, passes);
+  run.stats = a->stats();
+  return run;
+}
+
+double luminance(const dvec3& c) {
+  return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
+}
+
+TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
+  // Per pass, each pixel's estimate is one sample of a batch mean over independent chains
+  // (metropolis_light_transport.h), so the per-pixel Z-test uses the film's own variance.
+  // Measured (256 passes, 32 x 32): image means within 0.03% of the pins, b within 0.06% of
+  // the pin's mean luminance, 99.9% and 100% of the pixel tests pass, acceptance 0.91 and
+  // 0.83. A wrong b (the image scaled by 0.97, which is what a 3% error
+  // in b does) must fail the image mean and the b test.
+  const double critical = testing::critical_z(0.01, 4);
+  for (const char* file : {"cornell-box.json", "caustic-point.json"}) {
+    SCOPED_TRACE(file);
+    const Reference reference = pin(file);
+    const Scene scene = small_scene(file, 32, 32);
+    const MltRun run = render_mlt(scene, 256, 3);
+    ASSERT_EQ(run.film.total_nonfinite_samples(), 0u);
+    const FilmZTest z = against_pin(run.film, reference, false);
+    EXPECT_GT(z.pass_fraction(), 0.995) << "worst |z| " << z.worst_z;
+    dvec3 want(0.0), want_variance(0.0);
+    for (const dvec3& p : reference.mean.pixels) want += p;
+    for (const dvec3& v : reference.variance_of_mean.pixels) want_variance += v;
+    const double n = static_cast<double>(reference.mean.pixels.size());
+    want /= n;
+    const ImageMean got = image_mean_with_error(run.film);
+    auto z_mean = [&](double scale) {
+      return (scale * got.mean.g - want.g) /
+             std::sqrt(scale * scale * got.standard_error.g * got.standard_error.g +
+                       want_variance.g / (n * n));
+    };
+    EXPECT_LT(std::fabs(z_mean(1.0)), critical) << got.mean.g << " vs " << want.g;
+    EXPECT_GT(std::fabs(z_mean(0.97)), critical) << "a 3% error in b went unnoticed";
+    // b = ∫ y(u) du: the mean luminance of one bidirectional sample, which is the image's mean
+    // luminance. Each pass's bootstrap has one state per pixel; their mean over the passes
+    // has a standard error of about the image's own.
+    const double b = run.stats.at("b_mean_over_passes").get<double>();
+    const double expected_b = luminance(want);
+    EXPECT_LT(std::fabs(b / expected_b - 1.0), 0.01) << b << " vs " << expected_b;
+    EXPECT_GT(std::fabs(0.97 * b / expected_b - 1.0), 0.01);
+    // The chain's acceptance is recorded: large steps are accepted less often than small.
+    const double accepted = run.stats.at("acceptance_rate").get<double>();
+    EXPECT_GT(accepted, 0.05);
+    EXPECT_LT(accepted, 1.0);
+    EXPECT_LT(run.stats.at("large_step_acceptance_rate").get<double>(),
+              run.stats.at("small_step_acceptance_rate").get<double>());
+  }
+}
+
+TEST(Mlt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
+  const Scene scene = small_scene("cornell-spheres.json", 20, 20);
+  const Film one = render_mlt(scene, 6, 5, {}, 1).film;
+  const Film two = render_mlt(scene, 6, 5, {}, 2).film;
+  const AlgorithmEntry& entry = find_algorithm("mlt");
+  const SceneView view(scene);
+  auto split = entry.create();
+  split->prepare(view, Settings::resolve(entry.info().settings, {}, "mlt"), 5);
+  Film film(20, 20);
+  split->advance(film, 2);
+  split->advance(film, 4);
+  for (int y = 0; y < 20; ++y) {
+    for (int x = 0; x < 20; ++x) {
+      ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
+      ASSERT_EQ(one.mean(x, y), film.mean(x, y)) << x << "," << y;
+      ASSERT_EQ(one.pixel(x, y).samples, 6u);
+    }
+  }
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 
 #include <vector>
 
-#include "algorithms/bdpt/connection.h"
+#include "algorithms/bdpt/bidirectional_sample.h"
 #include "common/input_error.h"
 #include "common/splat_pass.h"
 #include "common/tile_renderer.h"
@@ -77,56 +77,40 @@ void BidirectionalPathTracer::prepare(const SceneView& view, const Settings& set
 
 void BidirectionalPathTracer::advance(Film& film, int passes) {
   const bdpt::SubpathSampler& subpaths = *subpaths_;
-  const uint64_t width = static_cast<uint64_t>(film.width());
-  // Vertex budgets: a path of max_bounces scatterings has max_bounces + 2 vertices, all but
-  // the light's on the camera subpath at most, all but the camera's on the light subpath.
-  const int64_t max_camera = max_bounces_ < 0 ? -1 : max_bounces_ + 2;
-  const int64_t max_light = max_bounces_ < 0 ? -1 : max_bounces_ + 1;
-  const bool single = strategy_s_ >= 0;
-  struct Buffers {
-    std::vector<bdpt::PathVertex> camera, light;
-    bdpt::WalkCounters counters;
-    uint64_t connections = 0;
-  };
-  tbb::enumerable_thread_specific<Buffers> buffers;
-  SplatPass splats(film.width(), film.height());
+  const int width = film.width();
+  bdpt::StrategySelection selection;
+  selection.max_bounces = max_bounces_;
+  selection.only_s = strategy_s_;
+  selection.only_t = strategy_t_;
+  selection.mis = mis_;
+  tbb::enumerable_thread_specific<bdpt::SampleScratch> scratches;
+  SplatPass splats(width, film.height(), SplatPass::tile_lists(width, film.height()));
   for (int pass = 0; pass < passes; ++pass) {
     const uint64_t sample = passes_done_ + static_cast<uint64_t>(pass);
     splats.begin();
-    for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-      Buffers& b = buffers.local();
+    for_each_tile(width, film.height(), [&](const Tile& tile) {
+      bdpt::SampleScratch& scratch = scratches.local();
+      const size_t list = SplatPass::tile_list(tile, width);
       for (int y = tile.y0; y < tile.y1; ++y) {
         for (int x = tile.x0; x < tile.x1; ++x) {
-          const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
+          const uint64_t pixel =
+              static_cast<uint64_t>(y) * static_cast<uint64_t>(width) + static_cast<uint64_t>(x);
           Sampler camera_sampler(seed_, pixel, sample, 0);
           const vec2 jitter = camera_sampler.next_2d();
-          subpaths.camera_subpath(static_cast<float>(x) + jitter.x,
-                                  static_cast<float>(y) + jitter.y, camera_sampler, b.camera,
-                                  max_camera, b.counters);
           Sampler light_sampler(seed_, pixel, sample, 1);
-          subpaths.light_subpath(light_sampler, b.light, max_light, b.counters);
           Sampler connection_sampler(seed_, pixel, sample, 2);
-          const int camera_count = static_cast<int>(b.camera.size());
-          const int light_count = static_cast<int>(b.light.size());
           Color own(0.0f);
-          for (int t = 1; t <= camera_count; ++t) {
-            for (int s = 0; s <= light_count; ++s) {
-              const int64_t bounces = static_cast<int64_t>(s) + t - 2;
-              if (bounces < 0 || (max_bounces_ >= 0 && bounces > max_bounces_)) continue;
-              if (single && (s != strategy_s_ || t != strategy_t_)) continue;
-              bdpt::Contribution c;
-              ++b.connections;
-              if (!bdpt::connect(subpaths, b.light.data(), s, b.camera.data(), t,
-                                 connection_sampler, mis_ && !single, c, b.counters))
-                continue;
-              if (t == 1) {
-                splats.splat(tile, static_cast<int>(c.raster.x), static_cast<int>(c.raster.y),
-                             c.value);
-              } else {
-                own += c.value;
-              }
-            }
-          }
+          bdpt::bidirectional_sample(subpaths, static_cast<float>(x) + jitter.x,
+                                     static_cast<float>(y) + jitter.y, camera_sampler,
+                                     light_sampler, connection_sampler, selection, scratch,
+                                     [&](const bdpt::Contribution& c, bool splat) {
+                                       if (splat) {
+                                         splats.splat(list, static_cast<int>(c.raster.x),
+                                                      static_cast<int>(c.raster.y), c.value);
+                                       } else {
+                                         own += c.value;
+                                       }
+                                     });
           splats.own(x, y) = own;
         }
       }
@@ -134,9 +118,11 @@ void BidirectionalPathTracer::advance(Film& film, int passes) {
     splats_ += splats.splats_this_pass();
     splats.finish(film);
   }
-  for (Buffers& b : buffers) {
-    totals_.add(b.counters);
-    connections_ += b.connections;
+  for (bdpt::SampleScratch& s : scratches) {
+    totals_.add(s.counters);
+    connections_ += s.connections;
+    s.counters = {};
+    s.connections = 0;
   }
   passes_done_ += static_cast<uint64_t>(passes);
 }

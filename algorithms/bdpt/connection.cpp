@@ -1,6 +1,7 @@
 #include "algorithms/bdpt/connection.h"
 
 #include "algorithms/bdpt/mis_weight.h"
+#include "common/primary_samples.h"
 
 namespace gibench::bdpt {
 
@@ -12,8 +13,9 @@ vec3 unit_towards(const PathVertex& from, const PathVertex& to) {
 
 }  // namespace
 
+template <class Random>
 bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
-             int t, Sampler& sampler, bool weighted, Contribution& out, WalkCounters& counters) {
+             int t, Random& sampler, bool weighted, Contribution& out, WalkCounters& counters) {
   const SceneView& view = paths.view();
   PathVertex sampled;  // s = 1: the light vertex the connection samples
   const PathVertex* sampled_light = nullptr;
@@ -107,5 +109,10 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
   out.value = value * out.weight;
   return true;
 }
+
+template bool connect(const SubpathSampler&, const PathVertex*, int, const PathVertex*, int,
+                      Sampler&, bool, Contribution&, WalkCounters&);
+template bool connect(const SubpathSampler&, const PathVertex*, int, const PathVertex*, int,
+                      PrimarySamples::Stream&, bool, Contribution&, WalkCounters&);
 
 }  // namespace gibench::bdpt

@@ -21,10 +21,11 @@ struct Contribution {
   float weight = 0.0f;  // the strategy's MIS weight (1 when unweighted)
 };
 
-// False when the strategy contributes nothing for these subpaths. `sampler` supplies the
-// s = 1 light sample. `weighted` = false returns C*_{s,t} alone (one strategy rendered by
-// itself, an unbiased estimator of the paths it can sample).
+// False when the strategy contributes nothing for these subpaths. `sampler` (Sampler or a
+// PrimarySamples stream) supplies the s = 1 light sample. `weighted` = false returns C*_{s,t} alone
+// (one strategy rendered by itself, an unbiased estimator of the paths it can sample).
+template <class Random>
 bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
-             int t, Sampler& sampler, bool weighted, Contribution& out, WalkCounters& counters);
+             int t, Random& sampler, bool weighted, Contribution& out, WalkCounters& counters);
 
 }  // namespace gibench::bdpt

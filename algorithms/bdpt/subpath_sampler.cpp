@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "common/light_emission.h"
+#include "common/primary_samples.h"
 
 namespace gibench::bdpt {
 
@@ -14,7 +15,8 @@ bool below_limit(size_t count, int64_t max_vertices) {
 
 }  // namespace
 
-void SubpathSampler::camera_subpath(float x, float y, Sampler& sampler,
+template <class Random>
+void SubpathSampler::camera_subpath(float x, float y, Random& sampler,
                                     std::vector<PathVertex>& path, int64_t max_vertices,
                                     WalkCounters& counters) const {
   path.clear();
@@ -30,7 +32,8 @@ void SubpathSampler::camera_subpath(float x, float y, Sampler& sampler,
        path, max_vertices, counters);
 }
 
-void SubpathSampler::light_subpath(Sampler& sampler, std::vector<PathVertex>& path,
+template <class Random>
+void SubpathSampler::light_subpath(Random& sampler, std::vector<PathVertex>& path,
                                    int64_t max_vertices, WalkCounters& counters) const {
   path.clear();
   if (lights_.empty() || max_vertices == 0) return;
@@ -72,7 +75,8 @@ void SubpathSampler::light_subpath(Sampler& sampler, std::vector<PathVertex>& pa
        TransportMode::Importance, path, max_vertices, counters);
 }
 
-void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Sampler& sampler,
+template <class Random>
+void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& sampler,
                           TransportMode mode, std::vector<PathVertex>& path, int64_t max_vertices,
                           WalkCounters& counters) const {
   const bool from_camera = mode == TransportMode::Radiance;
@@ -178,5 +182,16 @@ Color SubpathSampler::scattering(const PathVertex& v, const vec3& from, const ve
   return bsdf_evaluate(v.hit, to, from) *
          (std::fabs(glm::dot(from, v.hit.shading_normal)) / cos_geometric);
 }
+
+// The two random sources the algorithms use (the header's comment).
+template void SubpathSampler::camera_subpath(float, float, Sampler&, std::vector<PathVertex>&,
+                                             int64_t, WalkCounters&) const;
+template void SubpathSampler::camera_subpath(float, float, PrimarySamples::Stream&,
+                                             std::vector<PathVertex>&, int64_t,
+                                             WalkCounters&) const;
+template void SubpathSampler::light_subpath(Sampler&, std::vector<PathVertex>&, int64_t,
+                                            WalkCounters&) const;
+template void SubpathSampler::light_subpath(PrimarySamples::Stream&, std::vector<PathVertex>&,
+                                            int64_t, WalkCounters&) const;
 
 }  // namespace gibench::bdpt

@@ -49,11 +49,15 @@ class SubpathSampler {
 
   // The camera subpath through raster position (x, y): `path` is replaced by at most
   // `max_vertices` vertices, the camera first (-1: no limit but roulette's).
-  void camera_subpath(float x, float y, Sampler& sampler, std::vector<PathVertex>& path,
+  // `Random` is Sampler (rng.h) or a stream of PrimarySamples (primary_samples.h): anything
+  // with next_1d() and next_2d().
+  template <class Random>
+  void camera_subpath(float x, float y, Random& random, std::vector<PathVertex>& path,
                       int64_t max_vertices, WalkCounters& counters) const;
   // A light subpath of at most `max_vertices` vertices, the light vertex first; empty when the
   // scene has no light or the emission sample carries nothing.
-  void light_subpath(Sampler& sampler, std::vector<PathVertex>& path, int64_t max_vertices,
+  template <class Random>
+  void light_subpath(Random& random, std::vector<PathVertex>& path, int64_t max_vertices,
                      WalkCounters& counters) const;
 
   // Per unit area at `next`, the density with which `at` samples `next`, where `before` is
@@ -79,7 +83,8 @@ class SubpathSampler {
  private:
   // Extends `path` (its last vertex the ray's origin) along `ray` until the walk ends;
   // `pdf_direction` is the solid-angle density of the ray's direction at that vertex.
-  void walk(Ray ray, Color beta, float pdf_direction, Sampler& sampler, TransportMode mode,
+  template <class Random>
+  void walk(Ray ray, Color beta, float pdf_direction, Random& random, TransportMode mode,
             std::vector<PathVertex>& path, int64_t max_vertices, WalkCounters& counters) const;
 
   const SceneView& view_;

@@ -1,0 +1,81 @@
+#include "common/primary_samples.h"
+
+#include <cmath>
+
+namespace gibench {
+
+PrimarySamples::PrimarySamples(int streams, const Sampler& initial, const Sampler& mutations,
+                               float sigma, float large_step_probability)
+    : coordinates_(static_cast<size_t>(streams)),
+      initial_(initial),
+      mutations_(mutations),
+      sigma_(sigma),
+      large_step_probability_(large_step_probability) {}
+
+void PrimarySamples::start_iteration() {
+  ++iteration_;
+  large_step_ = mutations_.next_1d() < large_step_probability_;
+}
+
+void PrimarySamples::accept() {
+  if (large_step_) last_large_step_ = iteration_;
+}
+
+void PrimarySamples::reject() {
+  for (auto& stream : coordinates_) {
+    for (Coordinate& c : stream) {
+      if (c.modified == iteration_) {
+        c.value = c.backup_value;
+        c.modified = c.backup_modified;
+      }
+    }
+  }
+  --iteration_;
+}
+
+float PrimarySamples::normal() {
+  // Box–Muller: √(−2 ln u₁) cos(2π u₂), with u₁ ∈ (0, 1] so the logarithm is finite.
+  const float u1 = 1.0f - mutations_.next_1d();
+  const float u2 = mutations_.next_1d();
+  return std::sqrt(-2.0f * std::log(u1)) * std::cos(2.0f * kPi * u2);
+}
+
+float PrimarySamples::value(int stream, size_t index) {
+  std::vector<Coordinate>& coords = coordinates_[static_cast<size_t>(stream)];
+  if (index >= coords.size()) {
+    // A coordinate never requested before: the initial state's draw when the chain is at
+    // iteration 0, otherwise a fresh number (it had no value to mutate from).
+    coords.resize(index + 1);
+    Coordinate& c = coords[index];
+    c.value = iteration_ == 0 ? initial_.next_1d() : mutations_.next_1d();
+    c.modified = iteration_;
+    // Should this iteration be rejected, the coordinate counts as never updated, so the
+    // next request mutates it again rather than reusing the rejected proposal's number.
+    c.backup_value = c.value;
+    c.backup_modified = 0;
+    return c.value;
+  }
+  Coordinate& c = coords[index];
+  if (c.modified == iteration_) return c.value;
+  c.backup_value = c.value;
+  c.backup_modified = c.modified;
+  if (c.modified < last_large_step_) {
+    // A large step was accepted since this coordinate was last used: it is uniform now.
+    c.value = mutations_.next_1d();
+    c.modified = last_large_step_;
+  }
+  if (large_step_) {
+    c.value = mutations_.next_1d();
+  } else {
+    const float steps = static_cast<float>(iteration_ - c.modified);
+    float v = c.value + sigma_ * std::sqrt(steps) * normal();
+    v -= std::floor(v);
+    // Rounding can leave exactly 1 after the wrap; the largest number below 1 that
+    // Sampler returns is 1 − 2⁻²⁴.
+    c.value = v < 1.0f ? v : 1.0f - 0x1p-24f;
+  }
+  c.modified = iteration_;
+  return c.value;
+}
+
+}  // namespace gibench
