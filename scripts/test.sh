@@ -5,8 +5,9 @@
 # built with AddressSanitizer and UndefinedBehaviorSanitizer (CMakePresets.json, "sanitize";
 # without the `faults` tests, which run real check cases in faulty binaries and are not built
 # there, docs/check.md, and without the tests whose purpose is statistical power rather than
-# new code paths: the committed-pin verification and the CheckFaults cases, which render
-# thousands of samples through code the other tests reach, at 4-5x the Release time), then a
+# new code paths: the committed-pin verification, the CheckFaults cases and the statistical
+# BDPT and MLT comparisons, which render thousands of samples through code the other tests
+# reach, at 4-5x the Release time), then a
 # 30-second libFuzzer smoke run of three input readers (scripts/fuzz.sh; the fourth, the
 # matrix configuration, needs the whole algorithm library built instrumented and runs in
 # `scripts/fuzz.sh --long`). After the Release suite, the distributed matrix runs against a real
@@ -35,7 +36,7 @@ cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE 'slurm|faults|statistical_power' \
-  -E '^CheckFaults\.')
+  -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.Converges')
 
 echo "== fuzz smoke run (three input readers, 30 s in all)"
 bash scripts/fuzz.sh --target scene_loader --target obj_mesh --target results 30
