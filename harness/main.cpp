@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
       "gibench — measures what global-illumination algorithms cost and how wrong "
       "they are.\nExit codes: 0 ok, 1 failed run, 2 bad usage or input."};
   app.require_subcommand(1);
+  // Every option shows its default in --help ("[1024]"); subcommands inherit this. Options
+  // whose default means "not given" clear it again below (default_str("")).
+  app.option_defaults()->always_capture_default();
   app.set_version_flag(
       "--version", [] { return version_text(); },
       "Print the code version, the libraries, the CPU and Embree's ISA on it");
@@ -46,8 +49,10 @@ int main(int argc, char** argv) {
                    "Algorithm name (see `gibench algorithms`), or 'all'")
       ->required();
   auto* spp_option = render->add_option("--spp", spp, "Samples (passes) per pixel")
+                         ->default_str("")
                          ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
   auto* time_option = render->add_option("--time", seconds, "Render-time budget in seconds")
+                          ->default_str("")
                           ->check(CLI::Range(1e-6, 1e7));
   spp_option->excludes(time_option);
   // Every command names its output with --out (README, "Using gibench"); --output stays
@@ -58,7 +63,8 @@ int main(int argc, char** argv) {
   render->add_option("--seed", request.seed, "Random seed")->check(CLI::NonNegativeNumber);
   render->add_option("--threads", request.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
-  render->add_option("--set", set_values, "Algorithm setting key=value (repeatable)");
+  render->add_option("--set", set_values, "Algorithm setting key=value (repeatable)")
+      ->default_str("");
   render->add_flag("--variance", output.variance_channels,
                    "Add per-pixel variance-of-the-mean channels to the EXR");
   render->add_option("--exposure", output.exposure, "PNG preview exposure in stops")
@@ -79,8 +85,10 @@ int main(int argc, char** argv) {
       "reference",
       "Build (or reuse) a scene's high-sample reference in the reference store; with --pin, "
       "make a pinned reference; with --verify, re-verify the pinned references");
-  reference->add_option("--scene", reference_scenes,
-                        "Scene file (JSON); with --verify, repeatable: only these scenes' pins");
+  reference
+      ->add_option("--scene", reference_scenes,
+                   "Scene file (JSON); with --verify, repeatable: only these scenes' pins")
+      ->default_str("");
   auto* reference_spp_option =
       reference->add_option("--spp", reference_request.samples_per_pixel, "Samples per pixel")
           ->check(CLI::Range(uint64_t{1}, uint64_t{1} << 30));
@@ -92,7 +100,8 @@ int main(int argc, char** argv) {
   reference->add_option("--threads", reference_request.threads, "Worker threads (0: all)")
       ->check(CLI::Range(0, 4096));
   auto* reference_set_option =
-      reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value");
+      reference->add_option("--set", reference_set_values, "Reference-algorithm setting key=value")
+          ->default_str("");
   auto* store_option =
       reference->add_option("--store", store_text,
                             "Store folder (default $GIBENCH_STORE, else $XDG_CACHE_HOME/gibench, "
@@ -118,12 +127,14 @@ int main(int argc, char** argv) {
           ->add_option("--time", verify_seconds,
                        "With --verify: render seconds per pin (default 10), shared by "
                        "the seeds")
+          ->default_str("")
           ->check(CLI::Range(1e-3, 1e7));
   size_t verify_seeds = 0;
   auto* verify_seeds_option =
       reference
           ->add_option("--seeds", verify_seeds,
                        "With --verify: independent renders per pin (default 4; 16 for sppm pins)")
+          ->default_str("")
           ->check(CLI::Range(size_t{1}, size_t{1024}));
   pin_option->excludes(verify_option)->excludes(external_option)->excludes(force_option);
   pin_option->excludes(store_option);
@@ -150,8 +161,10 @@ int main(int argc, char** argv) {
   matrix->add_option("--store", matrix_store_text, "Reference store folder");
   size_t cell_index = 0;
   auto* cell_option =
-      matrix->add_option("--cell", cell_index,
-                         "Run only cell INDEX into a prepared --out (one task of gibench slurm)");
+      matrix
+          ->add_option("--cell", cell_index,
+                       "Run only cell INDEX into a prepared --out (one task of gibench slurm)")
+          ->default_str("");
   cell_option->excludes(matrix->get_option("--shard"));
   // Not for people: the watchdog's cell process (docs/results-schema.md, "The watchdog").
   matrix
@@ -176,7 +189,7 @@ int main(int argc, char** argv) {
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
-  merge->add_option("shards", merge_inputs, "Shard output folders")->required();
+  merge->add_option("shards", merge_inputs, "Shard output folders")->required()->default_str("");
   merge->add_option("--out", merge_out, "Merged output folder")->required();
   bool merge_allow_incomplete = false;
   merge->add_flag("--allow-incomplete", merge_allow_incomplete,
@@ -192,7 +205,8 @@ int main(int argc, char** argv) {
   slurm->add_option("--out", slurm_options.out, "Output folder on a shared file system")
       ->required();
   auto* max_parallel_option =
-      slurm->add_option("--max-parallel", max_parallel, "Tasks of an array running at once");
+      slurm->add_option("--max-parallel", max_parallel, "Tasks of an array running at once")
+          ->default_str("no limit");
   slurm->add_option("--partition", slurm_options.partition, "Slurm partition");
   slurm->add_option("--constraint", slurm_options.constraint,
                     "Node features the tasks need (pins cells to one node type)");
@@ -245,14 +259,16 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 4096));
   check->add_option("--seed-offset", check_options.seed_offset,
                     "Add this to every case seed (false-alarm measurements)");
-  check->add_option("--case", check_options.cases, "Run only this case of the suite (repeatable)");
+  check->add_option("--case", check_options.cases, "Run only this case of the suite (repeatable)")
+      ->default_str("");
   StressOptions stress_options;
   std::string stress_algorithm;
   std::string stress_out = "out/stress";
   CLI::App* stress = app.add_subcommand(
       "stress", "Run the numerical stress cases against every algorithm (docs/stress.md)");
   stress->add_option("--algorithm", stress_algorithm, "Only this algorithm");
-  stress->add_option("--case", stress_options.cases, "Only this case (repeatable)");
+  stress->add_option("--case", stress_options.cases, "Only this case (repeatable)")
+      ->default_str("");
   stress->add_option("--out", stress_out, "Output folder for stress.json (default out/stress)");
   stress->add_option("--seed", stress_options.seed, "Random seed")->check(CLI::NonNegativeNumber);
   stress->add_flag("--mutate", stress_options.mutate,

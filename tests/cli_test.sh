@@ -58,6 +58,11 @@ check "render -o exits 0" [ "$status" -eq 0 ]
 check "render -o writes the exr" [ -s "$work/o2/f.exr" ]
 "$gibench" render --help >"$work/render-help" 2>&1
 check "render --help names --out first" grep -q -- "-o,--out,--output" "$work/render-help"
+# --help shows each option's default, and none where the default means "not given".
+check "render --help shows the seed's default" grep -qE -- "--seed .*=0" "$work/render-help"
+check "render --help shows no default for --spp" bash -c "! grep -qE -- '--spp [^=]*=' '$work/render-help'"
+"$gibench" reference --help >"$work/reference-help" 2>&1
+check "reference --help shows --spp's default" grep -qE -- "--spp .*=1024" "$work/reference-help"
 
 # --algorithm all renders every applicable algorithm.
 run render --scene "$scenes/furnace.json" --algorithm all --spp 1 --output "$work/all/f.exr"
