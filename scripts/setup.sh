@@ -15,6 +15,7 @@ packages=(
   libgtest-dev libbenchmark-dev
   clang-format
   python3
+  python3-jsonschema  # tests/json_schemas_test.py: outputs against docs/schemas/
   chromium  # headless, for the report's browser test (tests/browser_test.sh)
 )
 

@@ -25,6 +25,10 @@ gibench_add_test(test_whitted_direct_light test_whitted_direct_light.cpp)
 gibench_add_test(test_whitted_termination test_whitted_termination.cpp)
 
 # The command line, end to end.
+# results.json, cell.json, stress.json and check.json against docs/schemas/.
+add_test(NAME json_schemas COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_schemas_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(json_schemas PROPERTIES TIMEOUT 300)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES TIMEOUT 300)
