@@ -65,6 +65,17 @@ add_subdirectory(algorithms)
 add_subdirectory(reports)
 add_subdirectory(harness)
 
+# `cmake --install build --prefix P`: P/bin/gibench, its shipped scenes, pins and check suite
+# in P/share/gibench (where the binary looks first, harness/shipped_data.h; the suite's
+# baselines live under tests/ there too, as in the source tree), the documentation in
+# P/share/doc/gibench.
+include(GNUInstallDirs)
+install(TARGETS gibench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/gibench)
+install(DIRECTORY tests/baselines DESTINATION ${CMAKE_INSTALL_DATADIR}/gibench/tests)
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
 if(GIBENCH_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

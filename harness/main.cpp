@@ -10,17 +10,8 @@
 #include "common/settings.h"
 #include "harness/cli_spelling.h"
 #include "harness/commands.h"
+#include "harness/shipped_data.h"
 #include "harness/version_info.h"
-
-#ifndef GIBENCH_SOURCE_SCENES_DIR
-#define GIBENCH_SOURCE_SCENES_DIR "scenes"
-#endif
-#ifndef GIBENCH_SOURCE_DIR
-#define GIBENCH_SOURCE_DIR "."
-#endif
-#ifndef GIBENCH_DEFAULT_SCENES_DIR
-#define GIBENCH_DEFAULT_SCENES_DIR "scenes"
-#endif
 
 int main(int argc, char** argv) {
   using namespace gibench;
@@ -76,7 +67,7 @@ int main(int argc, char** argv) {
   std::string reference_resolution;
   std::vector<std::string> reference_set_values;
   std::string store_text, external_text;
-  std::string pinned_dir_text = std::string(GIBENCH_SOURCE_SCENES_DIR) + "/references";
+  std::string pinned_dir_text = (shipped_scenes_folder() / "references").string();
   bool make_pin = false, verify_pins = false;
   PinRequest pin_request;
   VerifyOptions verify_options;
@@ -237,13 +228,13 @@ int main(int argc, char** argv) {
   algorithms->add_flag("--markdown", as_markdown, "Print the settings tables of docs/algorithms.md")
       ->excludes(algorithms_json);
 
-  std::string scenes_dir = GIBENCH_DEFAULT_SCENES_DIR;
+  std::string scenes_dir = shipped_scenes_folder().string();
   CLI::App* scenes = app.add_subcommand("scenes", "List scenes, their features, who runs them");
   scenes->add_option("dir", scenes_dir, "Folder of scene files");
   scenes->add_flag("--json", as_json, "Print JSON");
 
   // check
-  std::string check_suite_text = std::string(GIBENCH_SOURCE_SCENES_DIR) + "/check/default.json";
+  std::string check_suite_text = (shipped_scenes_folder() / "check" / "default.json").string();
   std::string check_out = "out/check", check_store_text;
   CheckOptions check_options;
   CLI::App* check = app.add_subcommand(
@@ -311,7 +302,7 @@ int main(int argc, char** argv) {
         else
           verify_options.seconds = verify_time_option->empty() ? 10.0 : verify_seconds;
         verify_options.threads = reference_request.threads;
-        verify_options.source_dir = GIBENCH_SOURCE_DIR;
+        verify_options.source_dir = shipped_data_root();
         return verify_pins_command(pinned_dir_text, selection, verify_options);
       }
       if (reference_scenes.size() != 1)
@@ -331,7 +322,7 @@ int main(int argc, char** argv) {
         pin_request.scene_file = reference_request.scene_file;
         pin_request.resolution = reference_request.resolution;
         pin_request.pinned_folder = pinned_dir_text;
-        pin_request.source_dir = GIBENCH_SOURCE_DIR;
+        pin_request.source_dir = shipped_data_root();
         if (!pin_request.closed_form)
           pin_request.samples_per_pixel = reference_request.samples_per_pixel;
         pin_request.seed = reference_request.seed;
@@ -362,7 +353,7 @@ int main(int argc, char** argv) {
         matrix_options.shard_count = count;
       }
       if (!cell_option->empty()) matrix_options.cell_index = cell_index;
-      return matrix_command(config, GIBENCH_SOURCE_SCENES_DIR, matrix_options);
+      return matrix_command(config, shipped_scenes_folder(), matrix_options);
     }
     if (*merge) {
       std::vector<std::filesystem::path> shards(merge_inputs.begin(), merge_inputs.end());
@@ -398,7 +389,7 @@ int main(int argc, char** argv) {
     if (*stress) {
       if (!stress_algorithm.empty()) stress_options.algorithm = stress_algorithm;
       stress_options.out = stress_out;
-      stress_options.scenes_folder = GIBENCH_SOURCE_SCENES_DIR;
+      stress_options.scenes_folder = shipped_scenes_folder();
       return stress_command(stress_options);
     }
     if (*algorithms) return algorithms_command(as_json, as_markdown);

@@ -25,6 +25,9 @@ gibench_add_test(test_whitted_direct_light test_whitted_direct_light.cpp)
 gibench_add_test(test_whitted_termination test_whitted_termination.cpp)
 
 # The command line, end to end.
+# cmake --install into a scratch prefix; the installed binary finds its data beside itself.
+add_test(NAME install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR})
+set_tests_properties(install PROPERTIES TIMEOUT 300)
 # results.json, cell.json, stress.json and check.json against docs/schemas/.
 add_test(NAME json_schemas COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_schemas_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
