@@ -1,6 +1,6 @@
 // Scenes with closed-form images that several algorithms' tests render (docs/testing.md,
-// "Analytic scenes"): a point light over a diffuse plane, and a glass or mirror sphere under a
-// uniform background.
+// "Analytic scenes"): the closed-sphere furnace, a point light over a diffuse plane, and a
+// glass or mirror sphere under a uniform background.
 #pragma once
 
 #include <glm/gtc/constants.hpp>
@@ -11,6 +11,21 @@
 #include "scene_builders.h"
 
 namespace gibench::testing {
+
+// Closed diffuse sphere of albedo ρ emitting Le = 1 on both sides, seen from its centre
+// (docs/testing.md, "Closed-sphere furnace"): every pixel converges to L = Le / (1 − ρ), and
+// paths of exactly k scatterings carry Le ρ^k. Every sample has the same distribution by
+// symmetry.
+inline Scene furnace(float albedo) {
+  Scene scene;
+  add_material(scene, MaterialKind::Diffuse, Color(albedo));
+  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
+  sphere.emission = Color(1.0f);
+  sphere.two_sided_emission = true;
+  scene.shapes.push_back(sphere);
+  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
+  return scene;
+}
 
 // Point light of intensity I over the diffuse plane y = 0 of albedo ρ, seen from above:
 // L = (ρ/π) I cosθ / r².

@@ -15,6 +15,7 @@
 #include "algorithms/bdpt/mis_weight.h"
 #include "algorithms/bdpt/subpath_sampler.h"
 #include "algorithms/registry.h"
+#include "analytic_scenes.h"
 #include "common/film_z_test.h"
 #include "common/input_error.h"
 #include "common/lights.h"
@@ -28,23 +29,11 @@ namespace gibench {
 namespace {
 
 using testing::add_material;
+using testing::furnace;
 using testing::make_camera;
 using testing::make_sphere;
 using testing::pooled_mean;
 using testing::render;
-
-// Closed diffuse sphere of albedo ρ emitting Le = 1 on both sides, seen from its centre
-// (docs/testing.md, "Closed-sphere furnace"): paths of exactly k scatterings carry Le ρ^k.
-Scene furnace(float albedo) {
-  Scene scene;
-  add_material(scene, MaterialKind::Diffuse, Color(albedo));
-  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
-  sphere.emission = Color(1.0f);
-  sphere.two_sided_emission = true;
-  scene.shapes.push_back(sphere);
-  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
-  return scene;
-}
 
 // The scene at another resolution as the harness renders it (and the pins were made): the
 // field of view kept, the horizontal extent following the aspect ratio.

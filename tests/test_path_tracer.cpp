@@ -14,6 +14,7 @@ namespace {
 
 using testing::add_material;
 using testing::critical_z;
+using testing::furnace;
 using testing::glass_furnace;
 using testing::make_camera;
 using testing::make_quad;
@@ -24,19 +25,6 @@ using testing::PlaneSetup;
 using testing::point_light_over_plane;
 using testing::pooled_mean;
 using testing::render;
-
-// Closed diffuse sphere of albedo ρ emitting Le = 1 everywhere (two-sided), seen from its
-// centre. Every sample has the same distribution by symmetry.
-Scene furnace(float albedo) {
-  Scene scene;
-  add_material(scene, MaterialKind::Diffuse, Color(albedo));
-  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
-  sphere.emission = Color(1.0f);
-  sphere.two_sided_emission = true;
-  scene.shapes.push_back(sphere);
-  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
-  return scene;
-}
 
 // L_D = Le (1 − ρ^(D+1)) / (1 − ρ); D < 0 means unlimited: Le / (1 − ρ).
 double furnace_radiance(double albedo, int max_bounces) {

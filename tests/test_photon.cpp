@@ -11,6 +11,7 @@
 #include "algorithms/photon/photon_map.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "algorithms/photon/visible_point.h"
+#include "analytic_scenes.h"
 #include "common/lights.h"
 #include "common/sampling.h"
 #include "common/scene_loader.h"
@@ -22,6 +23,7 @@ namespace {
 
 using testing::add_material;
 using testing::critical_z;
+using testing::furnace;
 using testing::make_camera;
 using testing::make_quad;
 using testing::make_sphere;
@@ -335,21 +337,6 @@ dvec3 image_mean(const Film& film) {
   for (int y = 0; y < film.height(); ++y)
     for (int x = 0; x < film.width(); ++x) sum += film.mean(x, y);
   return sum / static_cast<double>(film.pixel_count());
-}
-
-// Closed diffuse sphere of albedo ρ emitting Le = 1 on both sides, seen from its centre:
-// L = Le / (1 − ρ) everywhere (docs/testing.md, "Closed-sphere furnace"). On a sphere the area
-// within distance r of a surface point is exactly π r² (Archimedes' cap), so the density estimate
-// has no curvature bias here, and both algorithms must find L.
-Scene furnace(float albedo) {
-  Scene scene;
-  add_material(scene, MaterialKind::Diffuse, Color(albedo));
-  Shape sphere = make_sphere(vec3(0.0f), 1.0f, 0);
-  sphere.emission = Color(1.0f);
-  sphere.two_sided_emission = true;
-  scene.shapes.push_back(sphere);
-  scene.camera = make_camera(vec3(0.0f), vec3(0.0f, 0.0f, 1.0f), 60.0f, 8, 8);
-  return scene;
 }
 
 struct FurnaceCase {

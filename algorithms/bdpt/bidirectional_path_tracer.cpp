@@ -22,13 +22,8 @@ AlgorithmInfo BidirectionalPathTracer::info() {
       Feature::AreaLight,       Feature::PointLight,        Feature::TriangleMesh,
       Feature::AnalyticSphere,  Feature::AnalyticTorus,     Feature::Instancing,
       Feature::ShadingNormals,  Feature::DeltaLightCaustics};
-  info.settings = {
-      max_bounces_setting("path", "Russian roulette alone ends subpaths"),
-      SettingSpec::boolean("russian_roulette", true,
-                           "end subpaths with survival probability q = min(1, max channel of "
-                           "the scattering weight), surviving subpaths weighted 1/q (unbiased)"),
-      SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
-                           "first scattering at which Russian roulette may end a subpath"),
+  info.settings = bdpt::subpath_settings();
+  const std::vector<SettingSpec> debugging = {
       SettingSpec::integer("strategy_s", -1, -1, 1000000,
                            "with strategy_t: render only the strategy with s light-subpath "
                            "vertices, unweighted (a debugging view); -1 = all strategies"),
@@ -40,6 +35,7 @@ AlgorithmInfo BidirectionalPathTracer::info() {
                            "that counts each path once per strategy able to make it (shows "
                            "what the MIS weights do; the tests' broken input)"),
   };
+  info.settings.insert(info.settings.end(), debugging.begin(), debugging.end());
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;
   // Subpaths of every length are joined pairwise (quadratic in their lengths): the stress
@@ -63,8 +59,7 @@ void BidirectionalPathTracer::prepare(const SceneView& view, const Settings& set
   view_ = &view;
   camera_.emplace(view.scene().camera);
   lights_ = std::make_unique<LightSampler>(view);
-  subpaths_.emplace(view, *camera_, *lights_, settings.boolean("russian_roulette"),
-                    settings.integer("rr_start_bounce"));
+  subpaths_.emplace(view, *camera_, *lights_, settings);
   seed_ = seed;
   max_bounces_ = settings.integer("max_bounces");
   strategy_s_ = static_cast<int>(s);

@@ -15,6 +15,17 @@ bool below_limit(size_t count, int64_t max_vertices) {
 
 }  // namespace
 
+std::vector<SettingSpec> subpath_settings() {
+  return {
+      max_bounces_setting("path", "Russian roulette alone ends subpaths"),
+      SettingSpec::boolean("russian_roulette", true,
+                           "end subpaths with survival probability q = min(1, max channel of "
+                           "the scattering weight), surviving subpaths weighted 1/q (unbiased)"),
+      SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
+                           "first scattering at which Russian roulette may end a subpath"),
+  };
+}
+
 template <class Random>
 void SubpathSampler::camera_subpath(float x, float y, Random& sampler,
                                     std::vector<PathVertex>& path, int64_t max_vertices,

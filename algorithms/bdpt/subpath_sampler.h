@@ -20,6 +20,7 @@
 #include "common/camera.h"
 #include "common/lights.h"
 #include "common/rng.h"
+#include "common/settings.h"
 
 namespace gibench::bdpt {
 
@@ -33,8 +34,18 @@ struct WalkCounters {
   }
 };
 
+// The settings of every algorithm that samples these subpaths (bdpt, mlt): max_bounces
+// (the shared convention), russian_roulette and rr_start_bounce, with their defaults.
+std::vector<SettingSpec> subpath_settings();
+
 class SubpathSampler {
  public:
+  // With russian_roulette and rr_start_bounce read from settings declared by
+  // subpath_settings().
+  SubpathSampler(const SceneView& view, const Camera& camera, const LightSampler& lights,
+                 const Settings& settings)
+      : SubpathSampler(view, camera, lights, settings.boolean("russian_roulette"),
+                       settings.integer("rr_start_bounce")) {}
   SubpathSampler(const SceneView& view, const Camera& camera, const LightSampler& lights,
                  bool russian_roulette, int64_t rr_start_bounce)
       : view_(view),

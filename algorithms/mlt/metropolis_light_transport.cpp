@@ -68,13 +68,8 @@ AlgorithmInfo MetropolisLightTransport::info() {
       "bidirectional estimator; unbiased per pass, b re-estimated by each pass's bootstrap.";
   // What the bidirectional estimator models, and nothing else.
   info.supported = BidirectionalPathTracer::info().supported;
-  info.settings = {
-      max_bounces_setting("path", "Russian roulette alone ends subpaths"),
-      SettingSpec::boolean("russian_roulette", true,
-                           "end subpaths with survival probability q = min(1, max channel of "
-                           "the scattering weight), surviving subpaths weighted 1/q"),
-      SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
-                           "first scattering at which Russian roulette may end a subpath"),
+  info.settings = bdpt::subpath_settings();
+  const std::vector<SettingSpec> chains = {
       SettingSpec::integer("chains_per_pass", 16, 1, 65536,
                            "independent Markov chains per pass, started from the pass's "
                            "bootstrap in proportion to their luminance; the pass's one "
@@ -86,6 +81,7 @@ AlgorithmInfo MetropolisLightTransport::info() {
                         "standard deviation of a small step of one primary-sample "
                         "coordinate (a normal perturbation, wrapped into [0, 1))"),
   };
+  info.settings.insert(info.settings.end(), chains.begin(), chains.end());
   info.pass_unit = "mutation per pixel";
   info.pass_is_sample_per_pixel = false;
   info.stress_budget.settings = {{"max_bounces", "16"}};
@@ -98,8 +94,7 @@ void MetropolisLightTransport::prepare(const SceneView& view, const Settings& se
   view_ = &view;
   camera_.emplace(view.scene().camera);
   lights_ = std::make_unique<LightSampler>(view);
-  subpaths_.emplace(view, *camera_, *lights_, settings.boolean("russian_roulette"),
-                    settings.integer("rr_start_bounce"));
+  subpaths_.emplace(view, *camera_, *lights_, settings);
   selection_ = {};
   selection_.max_bounces = settings.integer("max_bounces");
   seed_ = seed;
