@@ -78,4 +78,10 @@ float PrimarySamples::value(int stream, size_t index) {
   return c.value;
 }
 
+size_t PrimarySamples::bytes() const {
+  size_t n = coordinates_.capacity() * sizeof(coordinates_[0]);
+  for (const auto& stream : coordinates_) n += stream.capacity() * sizeof(Coordinate);
+  return n;
+}
+
 }  // namespace gibench

@@ -59,6 +59,8 @@ class PrimarySamples {
 
   bool large_step() const { return large_step_; }
   uint64_t iteration() const { return iteration_; }
+  // Heap bytes held by the coordinates drawn so far.
+  size_t bytes() const;
 
  private:
   struct Coordinate {

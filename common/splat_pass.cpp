@@ -41,4 +41,10 @@ uint64_t SplatPass::splats_this_pass() const {
   return n;
 }
 
+size_t SplatPass::bytes() const {
+  size_t n = own_.capacity() * sizeof(Color) + lists_.capacity() * sizeof(lists_[0]);
+  for (const auto& list : lists_) n += list.capacity() * sizeof(Splat);
+  return n;
+}
+
 }  // namespace gibench

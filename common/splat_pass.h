@@ -47,6 +47,9 @@ class SplatPass {
   void finish(Film& film);
 
   uint64_t splats_this_pass() const;
+  // Heap bytes held: the own-value image and the splat lists at their current capacity (lists
+  // keep their capacity across begin(), so after a pass this is the peak so far).
+  size_t bytes() const;
 
  private:
   struct Splat {

@@ -166,6 +166,9 @@ TEST(Bdpt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
   split->advance(film, 4);
   split->advance(film, 4);
   EXPECT_EQ(split->stats().at("samples_per_pixel").get<uint64_t>(), 8u);
+  // Memory: at least the pass's own-value image and one subpath buffer per thread.
+  EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(),
+            20u * 20u * sizeof(Color) + 2u * sizeof(bdpt::PathVertex));
   for (int y = 0; y < 20; ++y) {
     for (int x = 0; x < 20; ++x) {
       ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
@@ -444,6 +447,9 @@ TEST(Mlt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
   Film film(20, 20);
   split->advance(film, 2);
   split->advance(film, 4);
+  // Memory: at least the bootstrap's cumulative weights and the pass's own-value image.
+  EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(),
+            20u * 20u * (sizeof(double) + sizeof(Color)));
   for (int y = 0; y < 20; ++y) {
     for (int x = 0; x < 20; ++x) {
       ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;

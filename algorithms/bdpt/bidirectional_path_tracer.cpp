@@ -2,6 +2,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include <algorithm>
 #include <vector>
 
 #include "algorithms/bdpt/bidirectional_sample.h"
@@ -68,6 +69,7 @@ void BidirectionalPathTracer::prepare(const SceneView& view, const Settings& set
   passes_done_ = 0;
   totals_ = {};
   splats_ = connections_ = 0;
+  peak_bytes_ = 0;
 }
 
 void BidirectionalPathTracer::advance(Film& film, int passes) {
@@ -113,12 +115,15 @@ void BidirectionalPathTracer::advance(Film& film, int passes) {
     splats_ += splats.splats_this_pass();
     splats.finish(film);
   }
+  size_t bytes = splats.bytes();
   for (bdpt::SampleScratch& s : scratches) {
+    bytes += s.bytes();
     totals_.add(s.counters);
     connections_ += s.connections;
     s.counters = {};
     s.connections = 0;
   }
+  peak_bytes_ = std::max(peak_bytes_, bytes);
   passes_done_ += static_cast<uint64_t>(passes);
 }
 
@@ -134,6 +139,7 @@ nlohmann::json BidirectionalPathTracer::stats() const {
       {"strategies_evaluated", connections_},
       {"splats", splats_},
       {"lights", lights_ ? lights_->count() : 0},
+      {"peak_bytes", peak_bytes_},
   };
 }
 

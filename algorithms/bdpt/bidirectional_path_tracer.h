@@ -59,6 +59,7 @@ class BidirectionalPathTracer final : public Algorithm {
   uint64_t passes_done_ = 0;
   bdpt::WalkCounters totals_;
   uint64_t splats_ = 0, connections_ = 0;
+  size_t peak_bytes_ = 0;  // splat lists and per-thread subpath buffers, largest advance
 };
 
 }  // namespace gibench

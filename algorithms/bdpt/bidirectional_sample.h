@@ -24,6 +24,7 @@ struct SampleScratch {
   std::vector<PathVertex> camera, light;
   WalkCounters counters;
   uint64_t connections = 0;
+  size_t bytes() const { return (camera.capacity() + light.capacity()) * sizeof(PathVertex); }
 };
 
 // `sink(const Contribution&, bool splat)`: splat contributions (t = 1) land on c.raster, the

@@ -30,11 +30,13 @@ float luminance(const Color& c) {
 struct State {
   std::vector<std::pair<uint32_t, Color>> contributions;
   float y = 0.0f;
+  size_t bytes() const { return contributions.capacity() * sizeof(contributions[0]); }
 };
 
 struct Scratch {
   bdpt::SampleScratch sample;
   State state;
+  size_t chain_bytes = 0;  // the largest chain's primary samples and two states
 };
 
 void evaluate(const bdpt::SubpathSampler& paths, const bdpt::StrategySelection& selection,
@@ -104,6 +106,7 @@ void MetropolisLightTransport::prepare(const SceneView& view, const Settings& se
   passes_done_ = 0;
   totals_ = {};
   rays_ = {};
+  peak_bytes_ = 0;
 }
 
 void MetropolisLightTransport::advance(Film& film, int passes) {
@@ -194,6 +197,7 @@ void MetropolisLightTransport::run_pass(Film& film, uint64_t pass) {
                 u.reject();
               }
             }
+            s.chain_bytes = std::max(s.chain_bytes, u.bytes() + current.bytes() + proposed.bytes());
           }
         });
   } else {
@@ -206,10 +210,14 @@ void MetropolisLightTransport::run_pass(Film& film, uint64_t pass) {
     totals_.large_steps += c.large_steps;
     totals_.large_steps_accepted += c.large_steps_accepted;
   }
+  size_t bytes = cumulative.capacity() * sizeof(double) + splats.bytes() +
+                 chain_counters.capacity() * sizeof(Counters);
   for (Scratch& s : scratches) {
+    bytes += s.sample.bytes() + s.state.bytes() + s.chain_bytes;
     rays_.add(s.sample.counters);
     s.sample.counters = {};
   }
+  peak_bytes_ = std::max(peak_bytes_, bytes);
 }
 
 nlohmann::json MetropolisLightTransport::stats() const {
@@ -235,6 +243,7 @@ nlohmann::json MetropolisLightTransport::stats() const {
       {"light_rays", r.light_rays},
       {"extension_rays", r.extension_rays},
       {"shadow_rays", r.shadow_rays},
+      {"peak_bytes", peak_bytes_},
   };
 }
 

@@ -71,6 +71,9 @@ class MetropolisLightTransport final : public Algorithm {
   uint64_t passes_done_ = 0;
   Counters totals_;
   bdpt::WalkCounters rays_;
+  // The bootstrap's cumulative weights, the splat lists and the per-thread path buffers and
+  // primary-sample vectors, largest pass.
+  size_t peak_bytes_ = 0;
 };
 
 }  // namespace gibench
