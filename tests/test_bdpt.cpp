@@ -459,5 +459,32 @@ TEST(Mlt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
   }
 }
 
+// door-ajar's point (its description): the light is out of the camera room's sight, so
+// direct light (one bounce) reaches only the few pixels lit straight through the gap, while
+// with every bounce the whole room is lit. With the door taken out of its frame, direct light
+// through the open doorway reaches far more of the image.
+double fraction_of_lit_pixels(const Film& film) {
+  int lit = 0;
+  for (int y = 0; y < film.height(); ++y)
+    for (int x = 0; x < film.width(); ++x) lit += luminance(film.mean(x, y)) > 0.0f;
+  return static_cast<double>(lit) / (film.width() * film.height());
+}
+
+TEST(DoorAjar, TheLightReachesTheCameraRoomOnlyThroughTheGap) {
+  const Scene scene = small_scene("door-ajar.json", 32, 32);
+  const double direct =
+      fraction_of_lit_pixels(render(scene, "path", 16, 1, {{"max_bounces", "1"}}));
+  const double all = fraction_of_lit_pixels(render(scene, "bdpt", 32, 1));
+  EXPECT_LT(direct, 0.15);
+  EXPECT_GT(all, 0.98);  // the rest are pixels of the dark corners not yet reached
+  Scene open = scene;
+  std::erase_if(open.shapes,
+                [&](const Shape& shape) { return open.materials[shape.material].name == "door"; });
+  ASSERT_EQ(open.shapes.size() + 5, scene.shapes.size());
+  const double open_direct =
+      fraction_of_lit_pixels(render(open, "path", 16, 1, {{"max_bounces", "1"}}));
+  EXPECT_GT(open_direct, 0.15) << "the door no longer makes a difference";
+}
+
 }  // namespace
 }  // namespace gibench
