@@ -34,57 +34,30 @@ std::optional<SphereRoots> intersect_sphere(const Sphere& sphere, const vec3& or
 
 namespace {
 
-void sphere_bounds(const RTCBoundsFunctionArguments* args) {
-  const auto* sphere = static_cast<const Sphere*>(args->geometryUserPtr);
-  RTCBounds* out = args->bounds_o;
-  out->lower_x = sphere->center.x - sphere->radius;
-  out->lower_y = sphere->center.y - sphere->radius;
-  out->lower_z = sphere->center.z - sphere->radius;
-  out->upper_x = sphere->center.x + sphere->radius;
-  out->upper_y = sphere->center.y + sphere->radius;
-  out->upper_z = sphere->center.z + sphere->radius;
-}
-
-void sphere_intersect(const RTCIntersectFunctionNArguments* args) {
-  const auto* sphere = static_cast<const Sphere*>(args->geometryUserPtr);
-  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const UserRayLane ray = user_ray_lane(rays, args->N, i);
-    const auto roots = intersect_sphere(*sphere, ray.origin, ray.direction);
-    if (!roots) continue;
-    double t = roots->t0;
-    if (t <= ray.t_near || t >= ray.t_far) t = roots->t1;
-    if (t <= ray.t_near || t >= ray.t_far) continue;
+struct SphereTraits {
+  using Primitive = Sphere;
+  static void bounds(const Sphere& sphere, vec3& lower, vec3& upper) {
+    lower = sphere.center - vec3(sphere.radius);
+    upper = sphere.center + vec3(sphere.radius);
+  }
+  static std::optional<double> nearest_root(const Sphere& sphere, const UserRayLane& ray) {
+    const auto roots = intersect_sphere(sphere, ray.origin, ray.direction);
+    if (!roots) return std::nullopt;
+    for (const double t : {roots->t0, roots->t1})
+      if (t > ray.t_near && t < ray.t_far) return t;
+    return std::nullopt;
+  }
+  // The unnormalised outward normal p − c, in double.
+  static UserSurfacePoint surface_point(const Sphere& sphere, const UserRayLane& ray, double t) {
     const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
-    const glm::dvec3 n = p - glm::dvec3(sphere->center);
-    write_user_hit(args, i, static_cast<float>(t), vec3(n), 0.0f, 0.0f);
+    return {vec3(p - glm::dvec3(sphere.center)), 0.0f, 0.0f};
   }
-}
-
-void sphere_occluded(const RTCOccludedFunctionNArguments* args) {
-  const auto* sphere = static_cast<const Sphere*>(args->geometryUserPtr);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const UserRayLane ray = user_ray_lane(args->ray, args->N, i);
-    const auto roots = intersect_sphere(*sphere, ray.origin, ray.direction);
-    if (!roots) continue;
-    const bool hit0 = roots->t0 > ray.t_near && roots->t0 < ray.t_far;
-    const bool hit1 = roots->t1 > ray.t_near && roots->t1 < ray.t_far;
-    if (hit0 || hit1) mark_occluded(args, i);
-  }
-}
+};
 
 }  // namespace
 
 RTCGeometry create_sphere_geometry(RTCDevice device, const Sphere* sphere) {
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(geometry, 1);
-  rtcSetGeometryUserData(geometry, const_cast<Sphere*>(sphere));
-  rtcSetGeometryBoundsFunction(geometry, sphere_bounds, nullptr);
-  rtcSetGeometryIntersectFunction(geometry, sphere_intersect);
-  rtcSetGeometryOccludedFunction(geometry, sphere_occluded);
-  return geometry;
+  return create_user_geometry<SphereTraits>(device, sphere);
 }
 
 }  // namespace gibench

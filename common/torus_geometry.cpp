@@ -162,60 +162,35 @@ TriangleMesh tessellate_torus(const Torus& torus, int rings, int sides) {
 
 namespace {
 
-void torus_bounds(const RTCBoundsFunctionArguments* args) {
-  const auto* torus = static_cast<const Torus*>(args->geometryUserPtr);
-  const float outer = torus->major_radius + torus->minor_radius;
-  RTCBounds* out = args->bounds_o;
-  out->lower_x = torus->center.x - outer;
-  out->lower_y = torus->center.y - torus->minor_radius;
-  out->lower_z = torus->center.z - outer;
-  out->upper_x = torus->center.x + outer;
-  out->upper_y = torus->center.y + torus->minor_radius;
-  out->upper_z = torus->center.z + outer;
-}
-
-void torus_intersect(const RTCIntersectFunctionNArguments* args) {
-  const auto* torus = static_cast<const Torus*>(args->geometryUserPtr);
-  RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const UserRayLane ray = user_ray_lane(rays, args->N, i);
-    for (const double t : intersect_torus(*torus, ray.origin, ray.direction)) {
+struct TorusTraits {
+  using Primitive = Torus;
+  static void bounds(const Torus& torus, vec3& lower, vec3& upper) {
+    const vec3 half(torus.major_radius + torus.minor_radius, torus.minor_radius,
+                    torus.major_radius + torus.minor_radius);
+    lower = torus.center - half;
+    upper = torus.center + half;
+  }
+  // intersect_torus lists the roots in ascending order.
+  static std::optional<double> nearest_root(const Torus& torus, const UserRayLane& ray) {
+    for (const double t : intersect_torus(torus, ray.origin, ray.direction)) {
       if (t <= ray.t_near) continue;
       if (t >= ray.t_far) break;
-      const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
-      const vec2 angles = torus_angles(*torus, p);
-      write_user_hit(args, i, static_cast<float>(t), torus_normal(angles.x, angles.y), angles.x,
-                     angles.y);
-      break;
+      return t;
     }
+    return std::nullopt;
   }
-}
-
-void torus_occluded(const RTCOccludedFunctionNArguments* args) {
-  const auto* torus = static_cast<const Torus*>(args->geometryUserPtr);
-  for (unsigned i = 0; i < args->N; ++i) {
-    if (args->valid[i] == 0) continue;
-    const UserRayLane ray = user_ray_lane(args->ray, args->N, i);
-    for (const double t : intersect_torus(*torus, ray.origin, ray.direction)) {
-      if (t > ray.t_near && t < ray.t_far) {
-        mark_occluded(args, i);
-        break;
-      }
-    }
+  // The angles (φ, θ) of the hit point and the unit normal rebuilt from them.
+  static UserSurfacePoint surface_point(const Torus& torus, const UserRayLane& ray, double t) {
+    const glm::dvec3 p = glm::dvec3(ray.origin) + t * glm::dvec3(ray.direction);
+    const vec2 angles = torus_angles(torus, p);
+    return {torus_normal(angles.x, angles.y), angles.x, angles.y};
   }
-}
+};
 
 }  // namespace
 
 RTCGeometry create_torus_geometry(RTCDevice device, const Torus* torus) {
-  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
-  rtcSetGeometryUserPrimitiveCount(geometry, 1);
-  rtcSetGeometryUserData(geometry, const_cast<Torus*>(torus));
-  rtcSetGeometryBoundsFunction(geometry, torus_bounds, nullptr);
-  rtcSetGeometryIntersectFunction(geometry, torus_intersect);
-  rtcSetGeometryOccludedFunction(geometry, torus_occluded);
-  return geometry;
+  return create_user_geometry<TorusTraits>(device, torus);
 }
 
 }  // namespace gibench

@@ -5,9 +5,14 @@
 // streams, N = 4, 8 or 16 when it traces a coherent stream (camera rays) as packets, with
 // args->valid[i] != 0 marking the lanes to test (Embree 3 API, rtcSetGeometryIntersectFunction).
 // A callback that handled lane 0 only would make packets miss the shape silently.
+//
+// create_user_geometry writes the bounds, intersect and occluded callbacks once; a shape
+// brings only its bounding box and its root finder (sphere_geometry.cpp, torus_geometry.cpp).
 #pragma once
 
 #include <embree3/rtcore.h>
+
+#include <optional>
 
 #include "common/math.h"
 
@@ -46,6 +51,66 @@ inline void write_user_hit(const RTCIntersectFunctionNArguments* args, unsigned 
 // Embree's convention for "occluded": t_far = −∞.
 inline void mark_occluded(const RTCOccludedFunctionNArguments* args, unsigned i) {
   RTCRayN_tfar(args->ray, args->N, i) = -kInfinity;
+}
+
+// Where a ray meets a shape, as Embree's hit record wants it: the geometric normal (need not
+// be unit length) and the surface coordinates.
+struct UserSurfacePoint {
+  vec3 normal;
+  float u = 0.0f, v = 0.0f;
+};
+
+// A user geometry of one primitive, the shape `primitive` (which must outlive it), from a
+// traits class of static members that says what the shape is:
+//   using Primitive = ...;                         the scene's shape type (Sphere, Torus)
+//   void bounds(const Primitive&, vec3& lower, vec3& upper)          its axis-aligned box
+//   std::optional<double> nearest_root(const Primitive&, const UserRayLane&)
+//                                                  the smallest root t in (t_near, t_far)
+//   UserSurfacePoint surface_point(const Primitive&, const UserRayLane&, double t)
+// A hit is the nearest root; a ray is occluded when there is any root in (t_near, t_far),
+// which is the same test. Created, not committed or attached.
+template <class ShapeTraits>
+RTCGeometry create_user_geometry(RTCDevice device,
+                                 const typename ShapeTraits::Primitive* primitive) {
+  using Primitive = typename ShapeTraits::Primitive;
+  RTCGeometry geometry = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_USER);
+  rtcSetGeometryUserPrimitiveCount(geometry, 1);
+  rtcSetGeometryUserData(geometry, const_cast<Primitive*>(primitive));
+  rtcSetGeometryBoundsFunction(
+      geometry,
+      [](const RTCBoundsFunctionArguments* args) {
+        vec3 lower, upper;
+        ShapeTraits::bounds(*static_cast<const Primitive*>(args->geometryUserPtr), lower, upper);
+        RTCBounds* out = args->bounds_o;
+        out->lower_x = lower.x;
+        out->lower_y = lower.y;
+        out->lower_z = lower.z;
+        out->upper_x = upper.x;
+        out->upper_y = upper.y;
+        out->upper_z = upper.z;
+      },
+      nullptr);
+  rtcSetGeometryIntersectFunction(geometry, [](const RTCIntersectFunctionNArguments* args) {
+    const Primitive& shape = *static_cast<const Primitive*>(args->geometryUserPtr);
+    RTCRayN* rays = RTCRayHitN_RayN(args->rayhit, args->N);
+    for (unsigned i = 0; i < args->N; ++i) {
+      if (args->valid[i] == 0) continue;
+      const UserRayLane ray = user_ray_lane(rays, args->N, i);
+      const std::optional<double> t = ShapeTraits::nearest_root(shape, ray);
+      if (!t) continue;
+      const UserSurfacePoint point = ShapeTraits::surface_point(shape, ray, *t);
+      write_user_hit(args, i, static_cast<float>(*t), point.normal, point.u, point.v);
+    }
+  });
+  rtcSetGeometryOccludedFunction(geometry, [](const RTCOccludedFunctionNArguments* args) {
+    const Primitive& shape = *static_cast<const Primitive*>(args->geometryUserPtr);
+    for (unsigned i = 0; i < args->N; ++i) {
+      if (args->valid[i] == 0) continue;
+      if (ShapeTraits::nearest_root(shape, user_ray_lane(args->ray, args->N, i)))
+        mark_occluded(args, i);
+    }
+  });
+  return geometry;
 }
 
 }  // namespace gibench
