@@ -17,6 +17,7 @@
 #include "harness/gate_baseline_comparison.h"
 #include "harness/gate_consistency.h"
 #include "harness/gate_convergence.h"
+#include "tests/check_fixtures.h"
 #include "tests/faults/fault_algorithms.h"
 
 namespace gibench {
@@ -67,24 +68,15 @@ TEST(CheckConvergence, ResidualMustFallEveryPassUntilConverged) {
 
 // ---------------------------------------------------------------- consistency
 
-// A film whose every pixel holds n samples alternating mean ± spread, i.e. sample mean
-// `mean` and unbiased sample variance spread²·n/(n − 1).
-Film film_with(int w, int h, double mean, double spread, uint64_t n) {
-  Film film(w, h);
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x)
-      for (uint64_t s = 0; s < n; ++s) {
-        const float v = static_cast<float>(mean + (s % 2 == 0 ? spread : -spread));
-        film.add_sample(x, y, Color(v));
-      }
-  return film;
-}
+using testing::constant_image;
+using testing::film_with;
+using testing::parse_error;
 
 TEST(CheckConsistency, ZTestFollowsTestingMd) {
   const int w = 8, h = 4;
   const uint64_t n = 64;
-  RgbImage reference(w, h), reference_variance(w, h);
-  for (auto& p : reference.pixels) p = dvec3(1.0);
+  const RgbImage reference = constant_image(w, h, 1.0);
+  RgbImage reference_variance(w, h);
   const ConsistencyGateSpec spec;
   const ZTestOutcome same =
       pixel_z_test(film_with(w, h, 1.0, 0.5, n), reference, reference_variance, spec);
@@ -103,7 +95,7 @@ TEST(CheckConsistency, ZTestFollowsTestingMd) {
 
   // The reference's own variance is part of the denominator: with a variance of the mean of
   // 0.25 (standard error 0.5) the same shift is about one standard error and passes.
-  for (auto& p : reference_variance.pixels) p = dvec3(0.25);
+  reference_variance = constant_image(w, h, 0.25);
   const ZTestOutcome noisy_reference =
       pixel_z_test(film_with(w, h, 1.5, 0.5, n), reference, reference_variance, spec);
   EXPECT_EQ(noisy_reference.passed, noisy_reference.tests);
@@ -128,8 +120,7 @@ TEST(CheckConsistency, VarianceFloorKeepsBlackPixelsFromDividingByZero) {
 // still fails them.
 TEST(CheckConsistency, SeedMeansJudgeCorrelatedPassesByTheirSpread) {
   const int w = 4, h = 4;
-  RgbImage reference(w, h), no_variance(w, h);
-  for (auto& p : reference.pixels) p = dvec3(0.98);
+  const RgbImage reference = constant_image(w, h, 0.98), no_variance(w, h);
   const std::vector<double> run_means = {0.96, 1.03, 0.99, 1.05, 0.98, 1.01};
   std::vector<Film> runs;
   for (double m : run_means) runs.push_back(film_with(w, h, m, 0.001, 64));
@@ -298,15 +289,6 @@ json minimal_suite() {
                "seeds": [1, 2, 3], "samples": 64,
                "gates": {"consistency": {}, "convergence": {"slope": [-1.15, -0.85]},
                          "error_at_budget": {"samples": 16}}}]})");
-}
-
-std::string parse_error(const json& suite) {
-  try {
-    parse_check_suite(suite, "suite.json", GIBENCH_SCENES_DIR);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(CheckSuite, ParsesAValidSuite) {

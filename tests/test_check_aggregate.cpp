@@ -12,23 +12,16 @@
 #include "harness/gate_aggregate.h"
 #include "harness/gate_consistency.h"
 #include "harness/gate_sensitivity.h"
+#include "tests/check_fixtures.h"
 
 namespace gibench {
 namespace {
 
 using nlohmann::json;
 
-RgbImage constant_image(int w, int h, double value) {
-  RgbImage image(w, h);
-  for (dvec3& p : image.pixels) p = dvec3(value);
-  return image;
-}
-
-std::vector<RgbImage> constant_seeds(int w, int h, const std::vector<double>& values) {
-  std::vector<RgbImage> out;
-  for (double v : values) out.push_back(constant_image(w, h, v));
-  return out;
-}
+using testing::constant_image;
+using testing::constant_seeds;
+using testing::parse_error;
 
 ImageRegion whole_image(int w, int h) {
   ImageRegion r;
@@ -253,10 +246,7 @@ TEST(CheckSensitivity, ConsistencyThresholdMatchesTheZTest) {
   // 2×2 noiseless pixels of 1 over 16 samples, an exact reference: every test has the floored
   // standard error sqrt(1e-4 / 16) = 0.0025, so all 12 fail together once |δ| exceeds the
   // Šidák-corrected normal quantile times 0.0025.
-  Film film(2, 2);
-  for (int y = 0; y < 2; ++y)
-    for (int x = 0; x < 2; ++x)
-      for (int s = 0; s < 16; ++s) film.add_sample(x, y, Color(1.0f));
+  const Film film = testing::film_with(2, 2, 1.0, 0.0, 16);
   const RgbImage reference = constant_image(2, 2, 1.0), no_variance(2, 2);
   const DetectableScale s = consistency_detectable_scale(film, reference, no_variance, {});
   const double z = stats::normal_quantile(1.0 - stats::sidak_alpha(0.01, 12) / 2.0);
@@ -297,15 +287,6 @@ json suite_with_gates(const json& gates) {
              {"seeds", {1, 2, 3}},
              {"samples", 4},
              {"gates", {{"consistency", json::object()}}}}}}};
-}
-
-std::string parse_error(const json& suite) {
-  try {
-    parse_check_suite(suite, "suite.json", GIBENCH_SCENES_DIR);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "(no error)";
 }
 
 TEST(CheckAggregateSuite, ParsesTheGatesWithDefaults) {
