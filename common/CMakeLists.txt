@@ -5,6 +5,7 @@ add_library(gibench_common STATIC
   bsdf.cpp
   camera.cpp
   content_hash.cpp
+  direct_light.cpp
   features.cpp
   film.cpp
   film_z_test.cpp

@@ -1,5 +1,6 @@
-// The camera samples of one tile, shared by the algorithms that trace each sample on its own
-// (Whitted, the photon mapper's final gather, SPPM's visible points).
+// The camera samples of one tile, shared by every tile-based algorithm (path, Whitted, the
+// photon mapper, SPPM's visible points, radiosity's camera gather; tile_loop.h runs them
+// over the image).
 //
 // Pixel by pixel in row order, and within a pixel sample index by sample index, each sample
 // gets a Sampler keyed by (seed, pixel, sample index, stream) (rng.h), whose first two
@@ -16,6 +17,21 @@
 
 namespace gibench {
 
+// Sample `sample` of pixel (x, y), pixel = y · film_width + x: its sampler, past the two
+// numbers of the jitter, and the camera ray through the jittered position.
+struct CameraSample {
+  Sampler sampler;
+  Ray ray;
+};
+inline CameraSample camera_sample(const Camera& camera, uint64_t seed, uint64_t stream, int x,
+                                  int y, uint64_t pixel, uint64_t sample) {
+  Sampler sampler(seed, pixel, sample, stream);
+  const vec2 jitter = sampler.next_2d();
+  const Ray ray =
+      camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
+  return {sampler, ray};
+}
+
 // Calls body(x, y, pixel, ray, sampler) for the samples [first, first + count) of every
 // pixel of `tile`, where pixel = y · film_width + x.
 template <class SampleBody>
@@ -26,11 +42,8 @@ void for_each_camera_sample(const Tile& tile, int film_width, const Camera& came
     for (int x = tile.x0; x < tile.x1; ++x) {
       const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
       for (uint64_t s = first; s < first + count; ++s) {
-        Sampler sampler(seed, pixel, s, stream);
-        const vec2 jitter = sampler.next_2d();
-        const Ray ray =
-            camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
-        body(x, y, pixel, ray, sampler);
+        CameraSample camera_ray = camera_sample(camera, seed, stream, x, y, pixel, s);
+        body(x, y, pixel, camera_ray.ray, camera_ray.sampler);
       }
     }
   }

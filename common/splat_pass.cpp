@@ -1,5 +1,7 @@
 #include "common/splat_pass.h"
 
+#include "common/tile_loop.h"
+
 namespace gibench {
 
 SplatPass::SplatPass(int width, int height, size_t lists)
@@ -9,14 +11,11 @@ SplatPass::SplatPass(int width, int height, size_t lists)
       lists_(lists) {}
 
 size_t SplatPass::tile_lists(int width, int height) {
-  return static_cast<size_t>((width + kTileSize - 1) / kTileSize) *
-         static_cast<size_t>((height + kTileSize - 1) / kTileSize);
+  return tile_count(width, height);
 }
 
 size_t SplatPass::tile_list(const Tile& tile, int width) {
-  const size_t tiles_x = static_cast<size_t>((width + kTileSize - 1) / kTileSize);
-  return static_cast<size_t>(tile.y0 / kTileSize) * tiles_x +
-         static_cast<size_t>(tile.x0 / kTileSize);
+  return tile_index(tile, width);
 }
 
 void SplatPass::begin() {

@@ -12,6 +12,7 @@
 #include "algorithms/photon/photon_tracer.h"
 #include "algorithms/photon/visible_point.h"
 #include "analytic_scenes.h"
+#include "common/direct_light.h"
 #include "common/lights.h"
 #include "common/sampling.h"
 #include "common/scene_loader.h"
@@ -278,9 +279,9 @@ TEST(PhotonMap, DirectEstimateMatchesNextEventEstimation) {
     const SurfaceHit hit =
         floor_hit(view, distance * std::cos(angle), distance * std::sin(angle), true);
     Sampler sampler(1, static_cast<uint64_t>(i), 0);
-    CameraRayCounters counters;
+    uint64_t shadow_rays = 0;
     const vec3 wo(0, 1, 0);
-    const double nee = direct_lighting(view, lights, hit, wo, sampler, counters).g;
+    const double nee = sample_direct_light(view, lights, hit, wo, sampler, shadow_rays).g;
     const double photons = map.radiance_estimate(hit, wo, settings, scratch).g;
     const double cos_theta = 1.0 / std::sqrt(1.0 + static_cast<double>(distance * distance));
     ratio.push_back(photons / nee);

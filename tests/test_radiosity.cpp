@@ -11,6 +11,7 @@
 #include "algorithms/radiosity/patch_locator.h"
 #include "algorithms/radiosity/progressive_solver.h"
 #include "algorithms/radiosity/radiosity.h"
+#include "analytic_scenes.h"
 #include "common/camera.h"
 #include "common/sampling.h"
 #include "common/scene_loader.h"
@@ -832,6 +833,42 @@ TEST(Radiosity, RayCountsAreCompleteForAnyThreadCount) {
   EXPECT_LE(link_rays, without_light["form_factor_estimates"].get<uint64_t>() *
                            without_light["samples_per_link"].get<uint64_t>());
   EXPECT_GT(two["visibility_rays"].get<uint64_t>(), link_rays);  // the point-light pass counted
+}
+
+// Direct mode counts the shadow rays it traces: one per camera ray that hits and whose light
+// sample the surface can reflect, none for a ray that escapes or a light below the surface
+// (docs/algorithms.md, radiosity's counters).
+TEST(Radiosity, DirectModeCountsOnlyTheShadowRaysItTraces) {
+  const auto stats = [](const Scene& scene) {
+    const AlgorithmEntry& entry = find_algorithm("radiosity");
+    const SceneView view(scene);
+    auto a = entry.create();
+    a->prepare(view,
+               Settings::resolve(entry.info().settings,
+                                 {{"patches", "16"}, {"direct_lighting", "true"}}, "radiosity"),
+               5);
+    Film film(scene.camera.width, scene.camera.height);
+    a->advance(film, 2);
+    return a->stats();
+  };
+  const testing::PlaneSetup plane = testing::point_light_over_plane(1.0f);
+  const auto all_hit = stats(plane.scene);  // every camera ray meets the lit plane
+  EXPECT_GT(all_hit["shadow_rays"].get<uint64_t>(), 0u);
+  EXPECT_EQ(all_hit["shadow_rays"], all_hit["camera_rays"]);
+
+  Scene below = plane.scene;
+  below.point_lights[0].position.y = -1.2f;
+  EXPECT_EQ(stats(below)["shadow_rays"].get<uint64_t>(), 0u);
+
+  Scene horizon = plane.scene;  // the upper part of the image sees the background
+  horizon.camera = make_camera(vec3(0.0f, 2.0f, -2.5f), vec3(0.0f, 0.0f, 1.0f), 50.0f, 24, 24);
+  const auto half = stats(horizon);
+  EXPECT_GT(half["shadow_rays"].get<uint64_t>(), 0u);
+  EXPECT_LT(half["shadow_rays"].get<uint64_t>(), half["camera_rays"].get<uint64_t>());
+  EXPECT_EQ(half["rays_cast"].get<uint64_t>(),
+            half["camera_rays"].get<uint64_t>() + half["shadow_rays"].get<uint64_t>() +
+                half["solver_stats"].value("form_factor_rays", uint64_t{0}) +
+                half["solver_stats"].value("visibility_rays", uint64_t{0}));
 }
 
 TEST(Radiosity, FilmShowsTheCurrentSolutionAndRecordsResiduals) {

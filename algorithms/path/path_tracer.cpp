@@ -1,10 +1,8 @@
 #include "algorithms/path/path_tracer.h"
 
-#include <tbb/enumerable_thread_specific.h>
-
 #include "common/bsdf.h"
 #include "common/sampling.h"
-#include "common/tile_renderer.h"
+#include "common/tile_loop.h"
 
 namespace gibench {
 
@@ -96,7 +94,8 @@ bool PathTracer::add_emission(PathState& path, const vec3& wo, const SurfaceHit*
 bool PathTracer::sample_light(PathState& path, const vec3& wo, const SurfaceHit& hit,
                               Ray& shadow_ray, PathCounters& counters) const {
   // Next-event estimation at non-specular vertices; the shadow ray is answered before the
-  // path's next vertex adds anything.
+  // path's next vertex adds anything. Not common/direct_light.h: the light sample is
+  // MIS-weighted against the BSDF sample, and its shadow ray goes into the batch's stream.
   if (is_specular(*hit.material) || lights_->empty()) return false;
   Sampler& sampler = path.sampler;
   const float u_select = sampler.next_1d();
@@ -281,34 +280,29 @@ void PathTracer::advance(Film& film, int passes) {
   const Camera& camera = *camera_;
   const uint64_t first = passes_done_;
   const uint64_t width = static_cast<uint64_t>(film.width());
-  // One batch and one set of counters per worker thread, reused for each of its tiles: the
-  // batch's buffers are sized by the first tile, so no later tile allocates.
-  tbb::enumerable_thread_specific<PathBatch> batches;
-  tbb::enumerable_thread_specific<PathCounters> counters;
-  for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-    PathBatch& batch = batches.local();
-    PathCounters& tile_counters = counters.local();
-    // Sample indices in order, so every pixel receives its samples in the same order as
-    // when each pixel's samples were traced one after another.
-    for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
-      batch.paths.clear();
-      batch.pixels.clear();
-      batch.rays.clear();
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
-          Sampler sampler(seed_, pixel, s);
-          const vec2 jitter = sampler.next_2d();
-          batch.rays.push_back(camera.generate_ray(static_cast<float>(x) + jitter.x,
-                                                   static_cast<float>(y) + jitter.y));
-          batch.paths.emplace_back(sampler);
-          batch.pixels.emplace_back(x, y);
+  // Each worker thread's batch is reused for its tiles: its buffers are sized by the first
+  // tile, so no later tile allocates.
+  totals_.add(for_each_tile_counted<PathCounters, PathBatch>(
+      film.width(), film.height(),
+      [&](const Tile& tile, PathCounters& tile_counters, PathBatch& batch) {
+        // Sample indices in order, so every pixel receives its samples in the same order as
+        // when each pixel's samples were traced one after another.
+        for (uint64_t s = first; s < first + static_cast<uint64_t>(passes); ++s) {
+          batch.paths.clear();
+          batch.pixels.clear();
+          batch.rays.clear();
+          for (int y = tile.y0; y < tile.y1; ++y) {
+            for (int x = tile.x0; x < tile.x1; ++x) {
+              const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
+              const CameraSample sample = camera_sample(camera, seed_, 0, x, y, pixel, s);
+              batch.rays.push_back(sample.ray);
+              batch.paths.emplace_back(sample.sampler);
+              batch.pixels.emplace_back(x, y);
+            }
+          }
+          trace_batch(batch, film, tile_counters);
         }
-      }
-      trace_batch(batch, film, tile_counters);
-    }
-  });
-  for (const PathCounters& c : counters) totals_.add(c);
+      }));
   passes_done_ += static_cast<uint64_t>(passes);
 }
 

@@ -1,13 +1,11 @@
 #include "algorithms/photon/photon_mapper.h"
 
-#include <mutex>
-
 #include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
 #include "common/bsdf.h"
-#include "common/camera_samples.h"
+#include "common/direct_light.h"
 #include "common/stopwatch.h"
-#include "common/tile_renderer.h"
+#include "common/tile_loop.h"
 
 namespace gibench {
 
@@ -128,7 +126,8 @@ Color PhotonMapper::radiance(const Ray& ray, Sampler& sampler, NearestScratch& s
       trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters.camera);
   Color radiance = vp.emitted;
   if (!vp.found) return radiance;
-  Color reflected = direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters.camera);
+  Color reflected =
+      sample_direct_light(*view_, *lights_, vp.hit, vp.wo, sampler, counters.camera.shadow_rays);
   EstimateSettings caustic = estimate_;
   caustic.paths = photon_path_bit(PhotonPath::Caustic);
   reflected += caustic_->radiance_estimate(vp.hit, vp.wo, caustic, scratch);
@@ -145,20 +144,13 @@ Color PhotonMapper::radiance(const Ray& ray, Sampler& sampler, NearestScratch& s
 }
 
 void PhotonMapper::advance(Film& film, int passes) {
-  const Camera& camera = *camera_;
-  const uint64_t first = passes_done_;
-  std::mutex totals_mutex;
-  for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-    Counters counters;
-    NearestScratch scratch;
-    for_each_camera_sample(tile, film.width(), camera, seed_, kCameraStream, first,
-                           static_cast<uint64_t>(passes),
-                           [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler) {
-                             film.add_sample(x, y, radiance(ray, sampler, scratch, counters));
-                           });
-    std::lock_guard lock(totals_mutex);
-    totals_.add(counters);
-  });
+  totals_.add(for_each_camera_sample_counted<Counters, NearestScratch>(
+      film.width(), film.height(), *camera_,
+      {seed_, kCameraStream, passes_done_, static_cast<uint64_t>(passes)},
+      [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler, Counters& counters,
+          NearestScratch& scratch) {
+        film.add_sample(x, y, radiance(ray, sampler, scratch, counters));
+      }));
   passes_done_ += static_cast<uint64_t>(passes);
 }
 

@@ -4,13 +4,12 @@
 
 #include <array>
 #include <memory>
-#include <mutex>
 
 #include "algorithms/photon/photon_map.h"
 #include "algorithms/photon/photon_memory.h"
 #include "algorithms/photon/photon_tracer.h"
-#include "common/camera_samples.h"
-#include "common/tile_renderer.h"
+#include "common/direct_light.h"
+#include "common/tile_loop.h"
 
 namespace gibench {
 
@@ -97,35 +96,40 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   std::vector<Color> pass_direct(pixels_.size(), Color(0.0f));
   // c₊ and c₋ of each visible point (sppm.h).
   std::vector<std::array<float, 2>> pass_clearance(pixels_.size(), {kInfinity, kInfinity});
-  std::mutex mutex;
 
   // 1. Visible points, their direct light and their clearance (sppm.h).
-  for_each_tile(width, height, [&](const Tile& tile) {
-    CameraRayCounters counters;
+  struct VisiblePointCounters {
+    CameraRayCounters camera;
     uint64_t clearance_rays = 0;
-    for_each_camera_sample(
-        tile, width, camera, seed_, kCameraStream, pass, 1,
-        [&](int, int, uint64_t pixel, const Ray& ray, Sampler& sampler) {
-          VisiblePoint vp = trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters);
-          Color direct = vp.emitted;
-          if (vp.found) {
-            direct +=
-                vp.throughput * direct_lighting(*view_, *lights_, vp.hit, vp.wo, sampler, counters);
-            for (int side = 0; side < 2; ++side) {
-              Ray probe = view_->spawn_ray(
-                  vp.hit, side == 0 ? vp.hit.geometric_normal : -vp.hit.geometric_normal);
-              probe.t_max = pixels_[pixel].radius;
-              pass_clearance[pixel][side] = view_->nearest_hit_distance(probe);
-              ++clearance_rays;
+    void add(const VisiblePointCounters& o) {
+      camera.add(o.camera);
+      clearance_rays += o.clearance_rays;
+    }
+  };
+  const VisiblePointCounters visible_counters =
+      for_each_camera_sample_counted<VisiblePointCounters>(
+          width, height, camera, {seed_, kCameraStream, pass, 1},
+          [&](int, int, uint64_t pixel, const Ray& ray, Sampler& sampler,
+              VisiblePointCounters& counters, NoScratch&) {
+            VisiblePoint vp =
+                trace_to_diffuse(*view_, ray, sampler, max_bounces_, true, counters.camera);
+            Color direct = vp.emitted;
+            if (vp.found) {
+              direct += vp.throughput * sample_direct_light(*view_, *lights_, vp.hit, vp.wo,
+                                                            sampler, counters.camera.shadow_rays);
+              for (int side = 0; side < 2; ++side) {
+                Ray probe = view_->spawn_ray(
+                    vp.hit, side == 0 ? vp.hit.geometric_normal : -vp.hit.geometric_normal);
+                probe.t_max = pixels_[pixel].radius;
+                pass_clearance[pixel][side] = view_->nearest_hit_distance(probe);
+                ++counters.clearance_rays;
+              }
             }
-          }
-          pass_direct[pixel] = direct;
-          visible_[pixel] = vp;
-        });
-    std::lock_guard lock(mutex);
-    camera_counters_.add(counters);
-    clearance_rays_ += clearance_rays;
-  });
+            pass_direct[pixel] = direct;
+            visible_[pixel] = vp;
+          });
+  camera_counters_.add(visible_counters.camera);
+  clearance_rays_ += visible_counters.clearance_rays;
 
   // 2. The photon pass.
   TracedPhotons traced = trace_photons(
@@ -140,52 +144,52 @@ void StochasticProgressivePhotonMapper::run_pass(int width, int height) {
   peak_map_bytes_ = std::max(peak_map_bytes_, map_bytes);
 
   // 3. Gather and shrink (sppm.h: N' = N + αM, r' = r sqrt(N'/(N + M)), τ' = (τ + Φ) r'²/r²).
-  for_each_tile(width, height, [&](const Tile& tile) {
-    uint64_t gathered = 0;
-    for (int y = tile.y0; y < tile.y1; ++y) {
-      for (int x = tile.x0; x < tile.x1; ++x) {
-        const uint64_t pixel = static_cast<uint64_t>(y) * w + static_cast<uint64_t>(x);
-        PixelState& state = pixels_[pixel];
-        const VisiblePoint& vp = visible_[pixel];
-        Color flux(0.0f);
-        uint64_t count = 0;
-        if (vp.found) {
-          const float highest = 0.5f * pass_clearance[pixel][0];
-          const float lowest = -0.5f * pass_clearance[pixel][1];
-          const vec3& normal = vp.hit.geometric_normal;
-          for (const auto& map : maps) {
-            map->for_each_within(vp.hit.position, state.radius, [&](const Photon& photon, float) {
-              const float lift = dot(photon.point() - vp.hit.position, normal);
-              if (lift > highest || lift < lowest) return;  // another surface's photon
-              flux += photon_reflection_weight(vp.hit, vp.wo, photon.incident_direction()) *
-                      photon.flux();
-              ++count;
-            });
+  photons_gathered_ += for_each_tile_counted<uint64_t>(
+      width, height, [&](const Tile& tile, uint64_t& gathered, NoScratch&) {
+        for (int y = tile.y0; y < tile.y1; ++y) {
+          for (int x = tile.x0; x < tile.x1; ++x) {
+            const uint64_t pixel = static_cast<uint64_t>(y) * w + static_cast<uint64_t>(x);
+            PixelState& state = pixels_[pixel];
+            const VisiblePoint& vp = visible_[pixel];
+            Color flux(0.0f);
+            uint64_t count = 0;
+            if (vp.found) {
+              const float highest = 0.5f * pass_clearance[pixel][0];
+              const float lowest = -0.5f * pass_clearance[pixel][1];
+              const vec3& normal = vp.hit.geometric_normal;
+              for (const auto& map : maps) {
+                map->for_each_within(
+                    vp.hit.position, state.radius, [&](const Photon& photon, float) {
+                      const float lift = dot(photon.point() - vp.hit.position, normal);
+                      if (lift > highest || lift < lowest) return;  // another surface's photon
+                      flux += photon_reflection_weight(vp.hit, vp.wo, photon.incident_direction()) *
+                              photon.flux();
+                      ++count;
+                    });
+              }
+              flux *= vp.throughput;
+            }
+            const Color direct = pass_direct[pixel];
+            const float area = kPi * state.radius * state.radius;
+            const Color pass_estimate = direct + flux / area;
+            if (!is_finite(pass_estimate)) {
+              ++state.nonfinite;  // kept out of the statistics, and counted so the run fails
+              continue;
+            }
+            state.direct += dvec3(direct);
+            state.pass_squares += dvec3(pass_estimate) * dvec3(pass_estimate);
+            gathered += count;
+            if (count == 0) continue;
+            const double m = static_cast<double>(count);
+            const double n_new = state.photons + static_cast<double>(alpha_) * m;
+            const double shrink2 = n_new / (state.photons + m);  // r'² / r²
+            state.flux = (state.flux + dvec3(flux)) * shrink2;
+            state.radius =
+                static_cast<float>(static_cast<double>(state.radius) * std::sqrt(shrink2));
+            state.photons = n_new;
           }
-          flux *= vp.throughput;
         }
-        const Color direct = pass_direct[pixel];
-        const float area = kPi * state.radius * state.radius;
-        const Color pass_estimate = direct + flux / area;
-        if (!is_finite(pass_estimate)) {
-          ++state.nonfinite;  // kept out of the statistics, and counted so the run fails
-          continue;
-        }
-        state.direct += dvec3(direct);
-        state.pass_squares += dvec3(pass_estimate) * dvec3(pass_estimate);
-        gathered += count;
-        if (count == 0) continue;
-        const double m = static_cast<double>(count);
-        const double n_new = state.photons + static_cast<double>(alpha_) * m;
-        const double shrink2 = n_new / (state.photons + m);  // r'² / r²
-        state.flux = (state.flux + dvec3(flux)) * shrink2;
-        state.radius = static_cast<float>(static_cast<double>(state.radius) * std::sqrt(shrink2));
-        state.photons = n_new;
-      }
-    }
-    std::lock_guard lock(mutex);
-    photons_gathered_ += gathered;
-  });
+      });
   ++passes_done_;
 }
 

@@ -8,7 +8,6 @@
 #include <cstdint>
 
 #include "common/accel.h"
-#include "common/lights.h"
 #include "common/rng.h"
 
 namespace gibench {
@@ -36,11 +35,5 @@ struct VisiblePoint {
 // hit's emission but is not a visible point (no more scattering allowed).
 VisiblePoint trace_to_diffuse(const SceneView& view, Ray ray, Sampler& sampler, int64_t max_bounces,
                               bool coherent, CameraRayCounters& counters);
-
-// One next-event estimate of the direct light reflected at a diffuse hit towards wo (one
-// light chosen by power, as the path tracer does, without MIS: here nothing else samples
-// emitters, so the light sample alone is unbiased).
-Color direct_lighting(const SceneView& view, const LightSampler& lights, const SurfaceHit& hit,
-                      const vec3& wo, Sampler& sampler, CameraRayCounters& counters);
 
 }  // namespace gibench

@@ -1,11 +1,9 @@
 #include "algorithms/radiosity/radiosity.h"
 
-#include <mutex>
-
 #include "algorithms/radiosity/hierarchical_solver.h"
 #include "algorithms/radiosity/progressive_solver.h"
-#include "common/bsdf.h"
-#include "common/tile_renderer.h"
+#include "common/direct_light.h"
+#include "common/tile_loop.h"
 
 namespace gibench {
 
@@ -103,8 +101,8 @@ void Radiosity::prepare(const SceneView& view, const Settings& settings, uint64_
   keeping_records_ = true;
   passes_done_ = 0;
   residual_history_.clear();
-  camera_rays_ = shadow_rays_ = 0;
-  unlocated_camera_hits_ = 0;
+  camera_rays_ = 0;
+  camera_counters_ = {};
   peak_record_bytes_ = 0;
   update_display_values();
 }
@@ -146,13 +144,8 @@ void Radiosity::update_display_values() {
     if (weight[v] > 0.0) display_values_[v] = Color(sum[v] / weight[v]);
 }
 
-Radiosity::SampleRecord Radiosity::take_sample(int x, int y, uint64_t sample) const {
-  const uint64_t pixel =
-      static_cast<uint64_t>(y) * static_cast<uint64_t>(camera_->width()) + static_cast<uint64_t>(x);
-  Sampler sampler(seed_, pixel, sample, kCameraStream);
-  const vec2 jitter = sampler.next_2d();
-  const Ray ray =
-      camera_->generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
+Radiosity::SampleRecord Radiosity::take_sample(const Ray& ray, Sampler& sampler,
+                                               CameraCounters& counters) const {
   SampleRecord record;
   SurfaceHit hit;
   if (!view_->intersect(ray, hit, true)) {
@@ -160,27 +153,13 @@ Radiosity::SampleRecord Radiosity::take_sample(int x, int y, uint64_t sample) co
     return record;
   }
   const PatchHit patch = locator_->locate(hit, ray.direction);
-  if (patch.patch < 0) unlocated_camera_hits_.fetch_add(1, std::memory_order_relaxed);
+  if (patch.patch < 0) ++counters.unlocated_hits;
   record.patch = patch.patch;
   record.local = patch.local;
   if (!direct_lighting_) return record;
   const vec3 wo = -ray.direction;
   record.fixed = hit.emitted_radiance(wo, view_->emitters());
-  LightSample light;
-  const float u_select = sampler.next_1d();
-  const vec2 u_light = sampler.next_2d();
-  if (!lights_->empty() && lights_->sample(hit.position, u_select, u_light, light)) {
-    const Color f = bsdf_evaluate(hit, wo, light.wi);
-    if (!is_black(f)) {
-      const Ray shadow =
-          light.is_delta ? view_->spawn_ray_to(hit, light.point)
-                         : view_->spawn_ray_to(hit, light.point, light.normal, light.point_error);
-      if (!view_->occluded(shadow)) {
-        const float cos_theta = std::fabs(glm::dot(light.wi, hit.shading_normal));
-        record.fixed += f * light.radiance * (cos_theta / light.pdf);
-      }
-    }
-  }
+  record.fixed += sample_direct_light(*view_, *lights_, hit, wo, sampler, counters.shadow_rays);
   return record;
 }
 
@@ -208,7 +187,6 @@ Color Radiosity::shade(const SampleRecord& record) const {
 void Radiosity::advance(Film& film, int passes) {
   const size_t pixels = film.pixel_count();
   const int width = film.width();
-  std::mutex counters_mutex;
   for (int pass = 0; pass < passes; ++pass) {
     const bool was_converged = !keeping_records_;
     if (!was_converged) {
@@ -225,17 +203,14 @@ void Radiosity::advance(Film& film, int passes) {
     SampleRecord* const newest = keeping_records_ ? records_.back().get() : nullptr;
     const bool converged_now = solution_converged();
 
-    for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-      uint64_t lit = 0;
-      for (int y = tile.y0; y < tile.y1; ++y) {
-        for (int x = tile.x0; x < tile.x1; ++x) {
-          const size_t pixel =
-              static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
-          const SampleRecord record = take_sample(x, y, sample);
-          lit += direct_lighting_ ? 1 : 0;
+    camera_counters_.add(for_each_camera_sample_counted<CameraCounters>(
+        width, film.height(), *camera_, {seed_, kCameraStream, sample, 1},
+        [&](int x, int y, uint64_t pixel, const Ray& ray, Sampler& sampler,
+            CameraCounters& counters, NoScratch&) {
+          const SampleRecord record = take_sample(ray, sampler, counters);
           if (!keeping_records_) {
             film.add_sample(x, y, shade(record));
-            continue;
+            return;
           }
           newest[pixel] = record;
           // Re-shade every kept sample under the current solution (Film::mean = the image
@@ -244,11 +219,7 @@ void Radiosity::advance(Film& film, int passes) {
           accumulator = PixelAccumulator{};
           for (size_t s = 0; s < samples_kept; ++s)
             film.add_sample(x, y, shade(records_[s][pixel]));
-        }
-      }
-      std::lock_guard lock(counters_mutex);
-      shadow_rays_ += lit;
-    });
+        }));
     camera_rays_ += pixels;
     peak_record_bytes_ =
         std::max(peak_record_bytes_, records_.size() * pixels * sizeof(SampleRecord));
@@ -292,11 +263,12 @@ nlohmann::json Radiosity::stats() const {
   out["residual_history"] = residual_history_;
   out["converged"] = solution_converged();
   out["camera_rays"] = camera_rays_;
-  out["direct_light_samples"] = shadow_rays_;
-  out["unlocated_camera_hits"] = unlocated_camera_hits_.load();
+  out["shadow_rays"] = camera_counters_.shadow_rays;
+  out["unlocated_camera_hits"] = camera_counters_.unlocated_hits;
   const nlohmann::json solver_stats = solver_->stats();
   out["solver_stats"] = solver_stats;
-  out["rays_cast"] = camera_rays_ + shadow_rays_ + solver_stats.value("form_factor_rays", 0ull) +
+  out["rays_cast"] = camera_rays_ + camera_counters_.shadow_rays +
+                     solver_stats.value("form_factor_rays", 0ull) +
                      solver_stats.value("visibility_rays", 0ull);
   out["bytes"] = {{"mesh", h.bytes()},
                   {"locator", locator_->bytes()},

@@ -26,7 +26,6 @@
 // Point lights are shot directly to the patches (a shadow-ray average per patch).
 #pragma once
 
-#include <atomic>
 #include <memory>
 #include <optional>
 
@@ -58,7 +57,17 @@ class Radiosity final : public Algorithm {
     vec2 local{0.0f};
     Color fixed{0.0f};  // radiance that is not B/π: direct light and Le in direct mode
   };
-  SampleRecord take_sample(int x, int y, uint64_t sample) const;
+  // What the camera gather counts, per tile (tile_loop.h).
+  struct CameraCounters {
+    uint64_t shadow_rays = 0;     // traced: none for escaped rays or failed light samples
+    uint64_t unlocated_hits = 0;  // hits no patch was found for; must stay 0
+    void add(const CameraCounters& o) {
+      shadow_rays += o.shadow_rays;
+      unlocated_hits += o.unlocated_hits;
+    }
+  };
+  // `ray` and `sampler` are the camera sample's (camera_samples.h).
+  SampleRecord take_sample(const Ray& ray, Sampler& sampler, CameraCounters& counters) const;
   // Radiance of a record under the current solution (patch or vertex values).
   Color shade(const SampleRecord& record) const;
   void update_display_values();
@@ -81,8 +90,8 @@ class Radiosity final : public Algorithm {
   bool keeping_records_ = true;
   uint64_t passes_done_ = 0;
   std::vector<double> residual_history_;  // relative residual after each pass
-  uint64_t camera_rays_ = 0, shadow_rays_ = 0;
-  mutable std::atomic<uint64_t> unlocated_camera_hits_{0};  // must stay 0
+  uint64_t camera_rays_ = 0;
+  CameraCounters camera_counters_;
   size_t peak_record_bytes_ = 0;
 };
 

@@ -11,6 +11,11 @@
 // A Lambertian surface of albedo ρ then reflects L = (ρ/π) E. Lights that cannot reach q cast
 // no shadow ray at all: emitters behind q's tangent plane, one-sided emitters with q behind
 // them, and, per point, directions below the surface or onto a light's back face.
+//
+// This is deliberately not common/direct_light.h's one-light-sample estimate: Whitted's
+// Shade step sums every light, with N fixed or stratified points per emitter, and counts
+// culled lights and blocked shadow rays (docs/algorithms.md, "`whitted` — Whitted-style
+// ray tracing").
 #pragma once
 
 #include <vector>

@@ -2,13 +2,11 @@
 // termination criteria); see whitted_ray_tracer.h.
 #include "algorithms/whitted/whitted_ray_tracer.h"
 
-#include <mutex>
 #include <string>
 
 #include "algorithms/whitted/specular_branches.h"
-#include "common/camera_samples.h"
 #include "common/input_error.h"
-#include "common/tile_renderer.h"
+#include "common/tile_loop.h"
 
 namespace gibench {
 
@@ -170,22 +168,15 @@ Color WhittedRayTracer::trace(const Ray& camera_ray, Sampler& sampler, RayCounte
 }
 
 void WhittedRayTracer::advance(Film& film, int passes) {
-  const Camera& camera = *camera_;
-  const uint64_t first = passes_done_;
-  std::mutex totals_mutex;
-  for_each_tile(film.width(), film.height(), [&](const Tile& tile) {
-    RayCounters counters;
-    std::vector<PendingRay> pending;
-    // After the camera jitter, each sample's numbers place random or stratified points on
-    // the emitters in the order the ray tree reaches diffuse surfaces.
-    for_each_camera_sample(tile, film.width(), camera, seed_, kCameraStream, first,
-                           static_cast<uint64_t>(passes),
-                           [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler) {
-                             film.add_sample(x, y, trace(ray, sampler, counters, pending));
-                           });
-    std::lock_guard lock(totals_mutex);
-    totals_.add(counters);
-  });
+  // After the camera jitter, each sample's numbers place random or stratified points on
+  // the emitters in the order the ray tree reaches diffuse surfaces.
+  totals_.add(for_each_camera_sample_counted<RayCounters, std::vector<PendingRay>>(
+      film.width(), film.height(), *camera_,
+      {seed_, kCameraStream, passes_done_, static_cast<uint64_t>(passes)},
+      [&](int x, int y, uint64_t, const Ray& ray, Sampler& sampler, RayCounters& counters,
+          std::vector<PendingRay>& pending) {
+        film.add_sample(x, y, trace(ray, sampler, counters, pending));
+      }));
   passes_done_ += static_cast<uint64_t>(passes);
 }
 
