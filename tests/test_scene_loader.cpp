@@ -103,9 +103,9 @@ TEST(ShippedScenes, CausticPointNeedsALightSideReference) {
 }
 
 TEST(ShippedScenes, AllLoadWithoutWarnings) {
-  for (const char* name : {"cornell-box.json", "cornell-spheres.json", "furnace.json",
-                           "torus-instances.json", "caustic-point.json", "door-ajar.json",
-                           "glass-table.json"}) {
+  for (const char* name :
+       {"cornell-box.json", "cornell-spheres.json", "furnace.json", "torus-instances.json",
+        "caustic-point.json", "door-ajar.json", "glass-table.json"}) {
     SCOPED_TRACE(name);
     Scene scene;
     ASSERT_NO_THROW(scene = load_scene(kScenes / name));
