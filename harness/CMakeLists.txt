@@ -15,6 +15,7 @@ add_library(gibench_harness STATIC
   gate_consistency.cpp
   gate_convergence.cpp
   gate_sensitivity.cpp
+  interrupt.cpp
   listing_commands.cpp
   matrix_bias_variance.cpp
   matrix_command.cpp
@@ -26,6 +27,7 @@ add_library(gibench_harness STATIC
   pin_maker.cpp
   pin_verification.cpp
   pinned_reference.cpp
+  progress_meter.cpp
   reference_command.cpp
   reference_config.cpp
   reference_exr.cpp

@@ -1,9 +1,11 @@
 #include <cstdio>
 
+#include "common/counted.h"
 #include "common/input_error.h"
 #include "harness/check_runner.h"
 #include "harness/check_suite.h"
 #include "harness/commands.h"
+#include "harness/interrupt.h"
 
 namespace gibench {
 
@@ -18,6 +20,18 @@ int check_command(const std::filesystem::path& suite_file, const CheckOptions& o
     select_check_cases(suite, options.cases);
   }
   const CheckReport report = run_check(suite, options);
+  if (report.interrupted_case) {
+    std::fprintf(stderr,
+                 "gibench: interrupted: %s of %zu finished; discarded the unfinished case %s; "
+                 "nothing written (check.json and baselines come only from a whole run)\n",
+                 counted(report.cases.size(), "case").c_str(), suite.cases.size(),
+                 report.interrupted_case->c_str());
+    for (const CaseReport& c : report.cases)
+      if (c.artefacts)
+        std::fprintf(stderr, "gibench: kept: the failure maps of %s in %s\n", c.name.c_str(),
+                     c.artefacts->string().c_str());
+    return kInterruptedExitCode;
+  }
   std::fputs(format_check_table(report).c_str(), stdout);
   for (const CaseReport& c : report.cases)
     if (c.artefacts)

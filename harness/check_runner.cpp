@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <tbb/info.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <set>
@@ -20,6 +21,8 @@
 #include "harness/gate_consistency.h"
 #include "harness/gate_convergence.h"
 #include "harness/gate_sensitivity.h"
+#include "harness/interrupt.h"
+#include "harness/progress_meter.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 #include "harness/render_session.h"
@@ -402,16 +405,25 @@ CheckReport run_check(const CheckSuite& suite, const CheckOptions& options) {
   fresh.provenance["seed_offset"] = options.seed_offset;
   fresh.provenance["threads"] = threads;
   CaseRunner runner(suite, options, factory, baselines);
+  ProgressMeter meter("check " + suite.name, "case", "cases", stderr, isatty(fileno(stderr)) != 0,
+                      options.progress && progress_enabled());
   for (const CheckCase& c : suite.cases) {
-    if (options.progress) {
-      std::fprintf(stderr, "check %s (%s) ...\n", c.name.c_str(), c.algorithm.c_str());
-      std::fflush(stderr);
-    }
+    const size_t done = report.cases.size();
+    const std::string detail = c.name + " (" + c.algorithm + ")";
+    meter.update(static_cast<double>(done) / static_cast<double>(suite.cases.size()), done,
+                 stopwatch.seconds(), stopwatch.seconds(), detail);
     std::optional<CaseBaseline> case_baseline;
-    report.cases.push_back(runner.run(c, case_baseline));
+    try {
+      report.cases.push_back(runner.run(c, case_baseline));
+    } catch (const Interrupted&) {
+      report.interrupted_case = c.name;
+      report.seconds = stopwatch.seconds();
+      return report;
+    }
     if (case_baseline) fresh.cases[c.name] = std::move(*case_baseline);
   }
   report.seconds = stopwatch.seconds();
+  meter.finish(report.cases.size(), report.seconds, report.seconds);
 
   if (options.update_baselines) {
     // A baseline is what a correct algorithm measures: refuse to record one while a gate

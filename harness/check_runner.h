@@ -30,7 +30,7 @@ struct CheckOptions {
   uint64_t seed_offset = 0;  // added to every case seed (not to the references')
   int threads = 0;           // 0: every hardware thread
   AlgorithmFactory factory;  // empty: the registry
-  bool progress = true;      // one line per case on stderr
+  bool progress = true;      // a progress meter over the cases on stderr
   // `--case`: run only these cases of the suite (empty: all); see select_check_cases.
   std::vector<std::string> cases;
 };
@@ -52,11 +52,15 @@ struct CheckReport {
   bool baselines_written = false;
   std::string baselines_refused;  // why --update-baselines did not write
   std::vector<std::string> baseline_changes;
+  // Ctrl-C stopped the run (harness/interrupt.h) during this case: `cases` holds those before
+  // it, and nothing was written (check.json and baselines come only from a whole run).
+  std::optional<std::string> interrupted_case;
   bool passed() const;
 };
 
 // InputError for a suite that cannot run at all (a scene that does not load, an algorithm
 // that cannot model its scene); anything that goes wrong inside a case fails that case.
+// Ctrl-C returns the report so far, with `interrupted_case` set and nothing written.
 CheckReport run_check(const CheckSuite& suite, const CheckOptions& options);
 
 // The table of every gate of every case.

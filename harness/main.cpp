@@ -10,6 +10,8 @@
 #include "common/settings.h"
 #include "harness/cli_spelling.h"
 #include "harness/commands.h"
+#include "harness/interrupt.h"
+#include "harness/progress_meter.h"
 #include "harness/shipped_data.h"
 #include "harness/version_info.h"
 
@@ -25,6 +27,12 @@ int main(int argc, char** argv) {
   app.set_version_flag(
       "--version", [] { return version_text(); },
       "Print the code version, the libraries, the CPU and Embree's ISA on it");
+
+  // --no-progress, on every command that shows progress (harness/progress_meter.h).
+  bool no_progress = false;
+  const auto add_no_progress = [&no_progress](CLI::App* command) {
+    command->add_flag("--no-progress", no_progress, "No progress lines on stderr");
+  };
 
   // render
   RenderRequest request;
@@ -60,6 +68,7 @@ int main(int argc, char** argv) {
                    "Add per-pixel variance-of-the-mean channels to the EXR");
   render->add_option("--exposure", output.exposure, "PNG preview exposure in stops")
       ->check(CLI::Range(-64.0, 64.0));
+  add_no_progress(render);
 
   // reference
   ReferenceRequest reference_request;
@@ -136,6 +145,7 @@ int main(int argc, char** argv) {
   replace_option->needs(pin_option);
   verify_time_option->needs(verify_option)->excludes(reference_spp_option);
   verify_seeds_option->needs(verify_option);
+  add_no_progress(reference);
 
   // matrix and merge
   std::string matrix_config_text, matrix_out = "out/matrix", shard_text, matrix_store_text;
@@ -177,6 +187,7 @@ int main(int argc, char** argv) {
                    "Kill any cell, whatever its budget, after S seconds (runs it in a child "
                    "process even with --watchdog 0)")
       ->type_name("S");
+  add_no_progress(matrix);
   std::vector<std::string> merge_inputs;
   std::string merge_out;
   CLI::App* merge = app.add_subcommand("merge", "Join matrix shard outputs into one");
@@ -252,6 +263,7 @@ int main(int argc, char** argv) {
                     "Add this to every case seed (false-alarm measurements)");
   check->add_option("--case", check_options.cases, "Run only this case of the suite (repeatable)")
       ->default_str("");
+  add_no_progress(check);
   StressOptions stress_options;
   std::string stress_algorithm;
   std::string stress_out = "out/stress";
@@ -264,6 +276,7 @@ int main(int argc, char** argv) {
   stress->add_option("--seed", stress_options.seed, "Random seed")->check(CLI::NonNegativeNumber);
   stress->add_flag("--mutate", stress_options.mutate,
                    "Run each case's deliberately broken input; exit 0 when every one fails");
+  add_no_progress(stress);
 
   if (const auto error = misspelling_error(app, argc, argv)) {
     std::fprintf(stderr, "%s\n", error->c_str());
@@ -282,6 +295,11 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  if (*render || *reference || *matrix || *check || *stress) {
+    set_progress_enabled(!no_progress);
+    install_interrupt_handler();
+  }
+  check_options.progress = !no_progress;
   try {
     if (*render) {
       if (!spp_option->empty()) request.budget.samples_per_pixel = spp;
@@ -394,6 +412,10 @@ int main(int argc, char** argv) {
     }
     if (*algorithms) return algorithms_command(as_json, as_markdown);
     if (*scenes) return scenes_command(scenes_dir, as_json);
+  } catch (const Interrupted&) {
+    // Commands with outputs to account for catch it themselves; here, nothing was kept.
+    std::fprintf(stderr, "gibench: interrupted: nothing was written\n");
+    return kInterruptedExitCode;
   } catch (const InputError& e) {
     std::fprintf(stderr, "gibench: error: %s\n", e.what());
     return 2;

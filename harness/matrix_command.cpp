@@ -3,6 +3,7 @@
 #include "common/counted.h"
 #include "common/json_reader.h"
 #include "harness/commands.h"
+#include "harness/interrupt.h"
 #include "harness/matrix_runner.h"
 #include "reports/report_writer.h"
 
@@ -39,6 +40,18 @@ int matrix_command(const std::optional<std::filesystem::path>& config_file,
                                   : default_matrix_config(scenes_folder);
   const MatrixSummary summary = run_matrix(config, options);
   if (options.worker) return 0;  // its cells' records say how they went
+  if (summary.interrupted) {
+    std::fflush(stdout);
+    std::fprintf(stderr,
+                 "gibench: interrupted: kept %s computed now, of %zu in the run, in %s "
+                 "(results.json lists every committed cell; --resume finishes the run)\n",
+                 counted(summary.cells_computed, "completed cell").c_str(), summary.cells_in_run,
+                 (options.out / "cells").string().c_str());
+    if (!summary.interrupted_cell.empty())
+      std::fprintf(stderr, "gibench: discarded the unfinished cell %s (its folder removed)\n",
+                   summary.interrupted_cell.c_str());
+    return kInterruptedExitCode;
+  }
   if (options.cell_index) {
     std::printf("matrix %s: cell %zu %s -> %s\n", config.name.c_str(), *options.cell_index,
                 summary.cells_computed == 0 ? "was already committed"

@@ -24,8 +24,10 @@
 #include "common/reference_noise.h"
 #include "common/stopwatch.h"
 #include "harness/child_process.h"
+#include "harness/interrupt.h"
 #include "harness/matrix_bias_variance.h"
 #include "harness/matrix_derived.h"
+#include "harness/progress_meter.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
 #include "harness/render_session.h"
@@ -39,6 +41,8 @@ using nlohmann::json;
 namespace {
 
 constexpr int kResultsSchemaVersion = 1;
+// How often a supervisor waiting on its cell process looks for Ctrl-C.
+constexpr double kInterruptPollSeconds = 0.2;
 
 // The 1-minute load average (/proc/loadavg), or null where it cannot be read.
 json load_average() {
@@ -180,11 +184,30 @@ class MatrixRun {
     if (!context.reference_tried) {
       context.reference_tried = true;
       const ReferenceRequest request = reference_request(index);
+      // Whether the scene's reference was built now (and how long that took) or reused,
+      // on stderr: the difference between a minute's run and an hour's.
+      const std::string scene = config_.scenes[index].string();
+      const bool terminal = isatty(fileno(stderr)) != 0;
+      std::fprintf(stderr, "%sreference for %s ...\n", terminal ? "\r\033[K" : "", scene.c_str());
+      const Stopwatch stopwatch;
       try {
-        std::fprintf(stderr, "reference for %s ...\n", config_.scenes[index].string().c_str());
         context.reference = obtain_reference(request, options_.store);
+        const Reference& ref = *context.reference;
+        const double seconds = stopwatch.seconds();
+        if (ref.origin == Reference::Origin::Built)
+          std::fprintf(
+              stderr, "reference for %s: built in %s (%s)%s%s\n", scene.c_str(),
+              format_duration(seconds).c_str(), ref.folder.string().c_str(),
+              ref.rebuild_reason.empty() ? "" : "; rebuilt because: ", ref.rebuild_reason.c_str());
+        else
+          std::fprintf(stderr, "reference for %s: %s from the %s (%s)\n", scene.c_str(),
+                       ref.origin == Reference::Origin::Pinned ? "pinned, reused" : "reused",
+                       ref.origin == Reference::Origin::Pinned ? "pin" : "store",
+                       ref.folder.string().c_str());
       } catch (const std::exception& e) {
         context.reference_error = e.what();
+        std::fprintf(stderr, "reference for %s: failed after %s: %s\n", scene.c_str(),
+                     format_duration(stopwatch.seconds()).c_str(), e.what());
       }
     }
     return context.reference ? &*context.reference : nullptr;
@@ -439,18 +462,29 @@ class CellSupervisor {
     bool has_started = false;
     Stopwatch stopwatch;  // from the handover, then from "started"
     ChildProcess::Event event;
-    do {
+    while (true) {
       std::optional<double> left;
       if (!has_started)
         left = start_bound.seconds - stopwatch.seconds();
       else if (deadline)
         left = deadline->seconds - stopwatch.seconds();
-      event = worker_->next(left);
+      // Waits in short slices, looking for Ctrl-C between them: the cell process has a
+      // process group of its own, so the terminal's SIGINT reaches only this process, which
+      // stops the child and discards its cell.
+      if (interrupt_requested()) {
+        worker_->kill_group(kWatchdogGraceSeconds);
+        end_worker();
+        throw Interrupted{};
+      }
+      const double slice = left ? std::min(*left, kInterruptPollSeconds) : kInterruptPollSeconds;
+      event = worker_->next(std::max(slice, 0.0));
+      if (event.kind == ChildProcess::Event::Kind::TimedOut && (!left || *left > slice)) continue;
       if (!has_started && event.kind == ChildProcess::Event::Kind::Line && event.line == started) {
         has_started = true;
         stopwatch.restart();
       }
-    } while (event.kind == ChildProcess::Event::Kind::Line && event.line != done);
+      if (event.kind != ChildProcess::Event::Kind::Line || event.line == done) break;
+    }
     int signal_sent = 0;
     if (event.kind == ChildProcess::Event::Kind::TimedOut)
       signal_sent = worker_->kill_group(kWatchdogGraceSeconds);
@@ -649,12 +683,6 @@ void assemble_results(const MatrixConfig& config, const std::vector<CellSpec>& c
   write_text_file_atomically(out / "results.json", results.dump(1) + "\n");
 }
 
-std::string format_duration(double seconds) {
-  if (!std::isfinite(seconds)) return "?";
-  const int s = static_cast<int>(seconds + 0.5);
-  return s >= 60 ? fmt::format("{}m{:02d}s", s / 60, s % 60) : fmt::format("{}s", s);
-}
-
 }  // namespace
 
 std::pair<size_t, size_t> parse_shard(const std::string& text) {
@@ -729,50 +757,74 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
   std::optional<CellSupervisor> supervisor;
   if (options.watchdog.enabled()) supervisor.emplace(run, config, options, all);
   const bool terminal = isatty(fileno(stderr));
+  const bool show_progress = progress_enabled();
   const Stopwatch stopwatch;
   size_t done = 0, computed_now = 0;
-  for (const CellSpec& cell : mine) {
-    ++done;
-    if (options.resume || single_cell) {
-      if (auto existing = committed_cell(options.out, cell)) {
-        summary.cells_not_applicable += (*existing)["status"] == "not_applicable";
-        continue;
+  const CellSpec* running = nullptr;
+  try {
+    for (const CellSpec& cell : mine) {
+      ++done;
+      running = nullptr;
+      if (options.resume || single_cell) {
+        if (auto existing = committed_cell(options.out, cell)) {
+          summary.cells_not_applicable += (*existing)["status"] == "not_applicable";
+          continue;
+        }
       }
+      const double elapsed = stopwatch.seconds();
+      const double eta = computed_now > 0 ? elapsed / static_cast<double>(computed_now) *
+                                                static_cast<double>(mine.size() - done + 1)
+                                          : std::nan("");
+      if (show_progress) {
+        std::fprintf(stderr, "%s[%zu/%zu] %s  (elapsed %s, ETA %s)%s", terminal ? "\r\033[K" : "",
+                     done, mine.size(), cell.id.c_str(), format_duration(elapsed).c_str(),
+                     format_duration(eta).c_str(), terminal ? "" : "\n");
+        std::fflush(stderr);
+      }
+      running = &cell;
+      json result;
+      bool committed_by_child = false;
+      if (std::optional<json> record = run.record_without_render(cell)) {
+        result = std::move(*record);
+      } else if (supervisor) {
+        SupervisedCell supervised = supervisor->run(cell);
+        result = std::move(supervised.record);
+        committed_by_child = supervised.committed_by_child;
+      } else {
+        result = run.run_cell(cell);
+      }
+      // The cell file is the commit point: written last, atomically, after its images.
+      if (!committed_by_child)
+        write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
+      running = nullptr;
+      ++computed_now;
+      ++summary.cells_computed;
+      const std::string status = result["status"];
+      summary.cells_failed += status == "failed";
+      summary.cells_not_applicable += status == "not_applicable";
+      if (status == "failed")
+        std::fprintf(stderr, "%s  failed: %s\n", terminal ? "\n" : "",
+                     result["reason"].get<std::string>().c_str());
+      if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::AfterCell);
     }
-    const double elapsed = stopwatch.seconds();
-    const double eta = computed_now > 0 ? elapsed / static_cast<double>(computed_now) *
-                                              static_cast<double>(mine.size() - done + 1)
-                                        : std::nan("");
-    std::fprintf(stderr, "%s[%zu/%zu] %s  (elapsed %s, ETA %s)%s", terminal ? "\r\033[K" : "", done,
-                 mine.size(), cell.id.c_str(), format_duration(elapsed).c_str(),
-                 format_duration(eta).c_str(), terminal ? "" : "\n");
-    std::fflush(stderr);
-    json result;
-    bool committed_by_child = false;
-    if (std::optional<json> record = run.record_without_render(cell)) {
-      result = std::move(*record);
-    } else if (supervisor) {
-      SupervisedCell supervised = supervisor->run(cell);
-      result = std::move(supervised.record);
-      committed_by_child = supervised.committed_by_child;
-    } else {
-      result = run.run_cell(cell);
+  } catch (const Interrupted&) {
+    // Ctrl-C (harness/interrupt.h): the committed cells stay, and results.json lists them
+    // (it was assembled after each); the cell in progress, uncommitted, goes with its files.
+    // A supervised cell's process was stopped before Interrupted reached here.
+    supervisor.reset();
+    if (terminal && show_progress) std::fprintf(stderr, "\n");
+    summary.interrupted = true;
+    if (running && committed_cell(options.out, *running)) {
+      ++summary.cells_computed;  // committed by its process just before it was stopped
+    } else if (running) {
+      summary.interrupted_cell = running->id;
+      std::error_code ignored;
+      fs::remove_all(options.out / "cells" / running->id, ignored);
     }
-    // The cell file is the commit point: written last, atomically, after its images.
-    if (!committed_by_child)
-      write_text_file_atomically(cell_file(options.out, cell), result.dump(1) + "\n");
-    ++computed_now;
-    ++summary.cells_computed;
-    const std::string status = result["status"];
-    summary.cells_failed += status == "failed";
-    summary.cells_not_applicable += status == "not_applicable";
-    if (status == "failed")
-      std::fprintf(stderr, "%s  failed: %s\n", terminal ? "\n" : "",
-                   result["reason"].get<std::string>().c_str());
-    if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::AfterCell);
+    return summary;
   }
   if (supervisor) supervisor->finish();
-  if (terminal) std::fprintf(stderr, "\n");
+  if (terminal && show_progress) std::fprintf(stderr, "\n");
   if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::Final);
   return summary;
 }

@@ -46,6 +46,10 @@ struct MatrixSummary {
   size_t cells_computed = 0;  // computed now (not resumed)
   size_t cells_failed = 0;
   size_t cells_not_applicable = 0;
+  // Ctrl-C stopped the run (harness/interrupt.h): the cells before it are committed, the
+  // one in progress (named here, when there was one) was discarded with its folder's files.
+  bool interrupted = false;
+  std::string interrupted_cell;
 };
 
 MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& options);

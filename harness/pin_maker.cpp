@@ -22,39 +22,6 @@ using nlohmann::json;
 
 namespace {
 
-std::string format_duration(double seconds) {
-  const long s = static_cast<long>(seconds + 0.5);
-  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
-  return s >= 60 ? fmt::format("{}m{:02d}s", s / 60, s % 60) : fmt::format("{}s", s);
-}
-
-// Render progress on stderr: on a terminal one line that is rewritten, otherwise (a log
-// file, a batch job) one line per tenth of the budget.
-class ProgressLines {
- public:
-  explicit ProgressLines(std::string label)
-      : label_(std::move(label)), terminal_(isatty(fileno(stderr)) != 0) {}
-
-  void report(uint64_t done, uint64_t total, double seconds) {
-    const uint64_t tenth = 10 * done / total;
-    if (!terminal_ && tenth == last_tenth_ && done < total) return;
-    last_tenth_ = tenth;
-    const double eta = seconds / static_cast<double>(done) * static_cast<double>(total - done);
-    std::fprintf(stderr, "%s%s: %llu/%llu passes (%.0f%%), %s, about %s left%s",
-                 terminal_ ? "\r\033[K" : "", label_.c_str(), static_cast<unsigned long long>(done),
-                 static_cast<unsigned long long>(total),
-                 100.0 * static_cast<double>(done) / static_cast<double>(total),
-                 format_duration(seconds).c_str(), format_duration(eta).c_str(),
-                 terminal_ && done < total ? "" : "\n");
-    std::fflush(stderr);
-  }
-
- private:
-  std::string label_;
-  bool terminal_;
-  uint64_t last_tenth_ = 0;
-};
-
 // One sample of `value` in every pixel: the EXR then holds exactly `value` with zero
 // variance (a single sample has no spread, common/film.h).
 Film constant_film(int width, int height, const dvec3& value) {
@@ -181,12 +148,9 @@ Reference make_pin(const PinRequest& request) {
     render.seed = request.seed;
     render.threads = request.threads;
     render.settings = request.settings;
-    ProgressLines progress(pin_folder_name(request.scene_file, width, height) + " (" +
-                           render.algorithm + ")");
     if (request.progress)
-      render.progress = [&progress](uint64_t done, uint64_t total, double seconds) {
-        progress.report(done, total, seconds);
-      };
+      render.progress_label =
+          pin_folder_name(request.scene_file, width, height) + " (" + render.algorithm + ")";
     RenderOutcome outcome = run_render(render);
     if (outcome.failed)
       throw std::runtime_error("the pin's render failed: " +

@@ -214,6 +214,8 @@ Reference obtain_reference(const ReferenceRequest& request, const fs::path& stor
   render.seed = request.seed;
   render.threads = request.threads;
   render.settings = request.settings;
+  render.progress_label =
+      "reference " + request.scene_file.stem().string() + " (" + algorithm + ")";
   RenderOutcome outcome = run_render(render);
   if (outcome.failed)
     throw std::runtime_error("reference render failed: " +

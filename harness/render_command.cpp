@@ -1,10 +1,12 @@
 #include <cstdio>
+#include <vector>
 
 #include "algorithms/registry.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/output_folder.h"
 #include "harness/commands.h"
+#include "harness/interrupt.h"
 
 namespace gibench {
 
@@ -12,8 +14,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-int render_one(const RenderRequest& request, const RenderOutputOptions& options) {
-  RenderOutcome outcome = run_render(request);
+// `written` collects the files of finished renders, for the summary of an interrupted run.
+int render_one(const RenderRequest& request, const RenderOutputOptions& options,
+               std::vector<fs::path>& written) {
+  RenderRequest shown = request;
+  shown.progress_label = request.algorithm + " " + request.scene_file.stem().string();
+  RenderOutcome outcome = run_render(shown);
   const fs::path exr = options.output;
   fs::path png = exr, sidecar = exr;
   png.replace_extension(".png");
@@ -26,6 +32,7 @@ int render_one(const RenderRequest& request, const RenderOutputOptions& options)
                                {"png_exposure_stops", options.exposure}};
   // The sidecar goes last: its presence says the images beside it are complete.
   write_text_file_atomically(sidecar, outcome.record.dump(2) + "\n");
+  written.insert(written.end(), {exr, png, sidecar});
   const auto& t = outcome.record["time_seconds"];
   std::printf("%s: %s, %llu %s in %.3f s (prepare %.3f s) -> %s\n", request.algorithm.c_str(),
               outcome.record["scene"]["name"].get<std::string>().c_str(),
@@ -40,6 +47,19 @@ int render_one(const RenderRequest& request, const RenderOutputOptions& options)
   return 0;
 }
 
+// The summary of a render stopped by Ctrl-C: the unfinished render wrote nothing (its files
+// are written only when it is complete, under temporary names that are renamed).
+int interrupted_render(const std::string& algorithm, const std::vector<fs::path>& written) {
+  std::fprintf(stderr,
+               "gibench: interrupted: discarded the unfinished %s render (no file of it "
+               "was written)\n",
+               algorithm.c_str());
+  if (written.empty()) std::fprintf(stderr, "gibench: kept: nothing\n");
+  for (const fs::path& file : written)
+    std::fprintf(stderr, "gibench: kept: %s\n", file.string().c_str());
+  return kInterruptedExitCode;
+}
+
 }  // namespace
 
 int render_command(const RenderRequest& request, const RenderOutputOptions& options) {
@@ -47,7 +67,14 @@ int render_command(const RenderRequest& request, const RenderOutputOptions& opti
     throw InputError("--out", options.output.string(), "expected a file name ending in .exr");
   // Before the render: a result must not be lost to an output that cannot be written.
   require_writable_folder("--out", options.output.parent_path());
-  if (request.algorithm != "all") return render_one(request, options);
+  std::vector<fs::path> written;
+  if (request.algorithm != "all") {
+    try {
+      return render_one(request, options, written);
+    } catch (const Interrupted&) {
+      return interrupted_render(request.algorithm, written);
+    }
+  }
 
   // Every algorithm that can model the scene; the rest are named with what they lack.
   const Scene scene = load_scene_for_render(request.scene_file, request.resolution);
@@ -66,7 +93,12 @@ int render_command(const RenderRequest& request, const RenderOutputOptions& opti
     RenderOutputOptions out = options;
     out.output =
         options.output.parent_path() / (options.output.stem().string() + "." + info.name + ".exr");
-    status = std::max(status, render_one(one, out));
+    try {
+      status = std::max(status, render_one(one, out, written));
+    } catch (const Interrupted&) {
+      std::fflush(stdout);
+      return interrupted_render(info.name, written);
+    }
   }
   return status;
 }

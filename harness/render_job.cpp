@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <ctime>
-#include <set>
 #include <sstream>
 
 #include "algorithms/registry.h"
@@ -15,6 +14,7 @@
 #include "common/scene_loader.h"
 #include "common/stopwatch.h"
 #include "gibench_version.h"
+#include "harness/progress_meter.h"
 #include "harness/render_session.h"
 #include "harness/time_budget.h"
 #include "harness/version_info.h"
@@ -126,20 +126,13 @@ RenderOutcome run_render(const RenderRequest& request) {
                             ? Budget::of_samples(*request.budget.samples_per_pixel)
                             : Budget::of_seconds(*request.budget.seconds);
   RenderSession session(view, entry.create(), request.threads);
-  session.prepare(settings, request.seed);
-  if (request.progress && budget.kind == Budget::Kind::Samples) {
-    // About a hundred checkpoints, each reported: the same image as one call.
-    const uint64_t step = std::max<uint64_t>(1, (budget.samples + 99) / 100);
-    std::set<uint64_t> checkpoints;
-    for (uint64_t passes = step; passes < budget.samples; passes += step)
-      checkpoints.insert(passes);
-    session.run(budget, CheckpointSchedule::at(checkpoints),
-                [&](const RenderProgress& now, const Film&) {
-                  request.progress(now.passes, budget.samples, now.render_seconds);
-                });
-  } else {
-    session.run(budget, CheckpointSchedule::final_only());
+  std::optional<ProgressMeter> meter;
+  if (request.progress_label) {
+    meter.emplace(*request.progress_label, "pass", "passes");
+    session.show_progress(&*meter);
   }
+  session.prepare(settings, request.seed);
+  session.run(budget, CheckpointSchedule::final_only());
   const RenderProgress& progress = session.progress();
   outcome.film.emplace(session.take_film());
   const Film& film = *outcome.film;

@@ -3,7 +3,6 @@
 #pragma once
 
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -27,9 +26,11 @@ struct RenderRequest {
   uint64_t seed = 0;
   int threads = 0;  // 0: every hardware thread
   std::map<std::string, std::string> settings;
-  // Called after each of about a hundred steps of a sample budget (the passes so far, the
-  // budget, the render seconds so far); the steps add up to the same image as one call.
-  std::function<void(uint64_t, uint64_t, double)> progress;
+  // When set, the render is shown on a ProgressMeter with this label (harness/
+  // progress_meter.h; silent under --no-progress) and its advance calls are kept short, so
+  // that Ctrl-C stops it within a fraction of a second (harness/render_session.h). The
+  // image is the same either way.
+  std::optional<std::string> progress_label;
 };
 
 struct RenderOutcome {

@@ -6,6 +6,8 @@
 #include <stdexcept>
 
 #include "common/stopwatch.h"
+#include "harness/interrupt.h"
+#include "harness/progress_meter.h"
 #include "harness/time_budget.h"
 
 namespace gibench {
@@ -15,6 +17,8 @@ namespace {
 constexpr uint64_t kNoCheckpoint = std::numeric_limits<uint64_t>::max();
 // Algorithm::advance takes an int.
 constexpr uint64_t kMaxPassesPerCall = uint64_t{1} << 30;
+// A session shown on a meter keeps its calls about this short.
+constexpr double kShownCallSeconds = 0.25;
 
 }  // namespace
 
@@ -65,10 +69,13 @@ RenderSession::~RenderSession() {
 }
 
 void RenderSession::prepare(const Settings& settings, uint64_t seed) {
+  throw_if_interrupted();
+  if (meter_) meter_->begin_phase("prepare");
   const Stopwatch stopwatch;
   algorithm_->prepare(view_, settings, seed);
   progress_.prepare_seconds = stopwatch.seconds();
   prepared_ = true;
+  if (meter_) meter_->end_phase(progress_.prepare_seconds);
 }
 
 void RenderSession::advance(uint64_t passes) {
@@ -77,6 +84,16 @@ void RenderSession::advance(uint64_t passes) {
   progress_.render_seconds += stopwatch.seconds();
   progress_.passes += passes;
   ++progress_.advance_calls;
+}
+
+uint64_t RenderSession::shown_call_passes(const Budget& budget) const {
+  // The first call is one pass; then the rate says how many fit in a short call.
+  if (progress_.passes == 0 || !(progress_.render_seconds > 0.0)) return 1;
+  const double rate = static_cast<double>(progress_.passes) / progress_.render_seconds;
+  uint64_t passes = std::max<uint64_t>(1, static_cast<uint64_t>(rate * kShownCallSeconds));
+  if (budget.kind == Budget::Kind::Samples)
+    passes = std::min(passes, std::max<uint64_t>(1, (budget.samples + 99) / 100));
+  return passes;
 }
 
 void RenderSession::run(const Budget& budget, const CheckpointSchedule& schedule,
@@ -102,14 +119,24 @@ void RenderSession::run(const Budget& budget, const CheckpointSchedule& schedule
     const uint64_t checkpoint = schedule.next_after(progress_.passes);
     if (checkpoint != kNoCheckpoint) step = std::min(step, checkpoint - progress_.passes);
     step = std::min(step, kMaxPassesPerCall);
+    if (meter_) step = std::min(step, shown_call_passes(budget));
+    throw_if_interrupted();
     const double before = progress_.render_seconds;
     advance(step);
     history.last_call_seconds = progress_.render_seconds - before;
     history.last_call_passes = step;
     const bool at_checkpoint = progress_.passes == checkpoint;
+    if (meter_) {
+      const double fraction =
+          timed ? progress_.total_seconds() / budget.seconds
+                : static_cast<double>(progress_.passes) / static_cast<double>(budget.samples);
+      meter_->update(fraction, progress_.passes, progress_.render_seconds,
+                     progress_.total_seconds());
+    }
     if (!schedule.final_only_schedule() && (timed || at_checkpoint)) report();
   }
   if (!reported_any || reported_passes != progress_.passes) report();
+  if (meter_) meter_->finish(progress_.passes, progress_.render_seconds, progress_.total_seconds());
 }
 
 }  // namespace gibench

@@ -9,6 +9,13 @@
 // budget covers prepare + render and is kept by TimeBudgetRule (harness/time_budget.h): the
 // passes of each call are sized from the measured rate, so the cost ends within 5% of the
 // budget, or past it by one pass when a pass is coarser than that.
+//
+// Between `advance` calls the loop looks for Ctrl-C (harness/interrupt.h) and throws
+// Interrupted; a call in progress, and `prepare`, run to their end first. A session shown on a
+// ProgressMeter (show_progress) reports to it after every call and keeps each call short:
+// at most about a quarter of a second at the measured rate and, for a sample budget, 1% of
+// the passes, so that the meter moves and Ctrl-C is noticed within a fraction of a second.
+// The image does not depend on how the passes are split into calls.
 #pragma once
 
 #include <tbb/global_control.h>
@@ -52,6 +59,8 @@ struct RenderProgress {
   double total_seconds() const { return prepare_seconds + render_seconds; }
 };
 
+class ProgressMeter;
+
 class RenderSession {
  public:
   // `threads` 0: every hardware thread. The film has the camera's resolution.
@@ -61,6 +70,11 @@ class RenderSession {
   RenderSession& operator=(const RenderSession&) = delete;
 
   int threads() const { return threads_; }
+
+  // Reports prepare and every advance call to `meter` (which must outlive the session's
+  // run), and keeps the calls short (see the top of this file). Not for the matrix, check
+  // or stress, whose call sizes are part of what they record.
+  void show_progress(ProgressMeter* meter) { meter_ = meter; }
 
   // Timed as the render's prepare phase.
   void prepare(const Settings& settings, uint64_t seed);
@@ -79,6 +93,8 @@ class RenderSession {
 
  private:
   void advance(uint64_t passes);
+  // The most passes of one call while shown on a meter.
+  uint64_t shown_call_passes(const Budget& budget) const;
 
   std::unique_ptr<tbb::global_control> parallelism_;
   int threads_ = 0;
@@ -87,6 +103,7 @@ class RenderSession {
   Film film_;
   RenderProgress progress_;
   bool prepared_ = false;
+  ProgressMeter* meter_ = nullptr;
 };
 
 }  // namespace gibench

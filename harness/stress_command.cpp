@@ -6,11 +6,13 @@
 #include <cstdio>
 #include <system_error>
 
+#include "common/counted.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/output_folder.h"
 #include "common/stopwatch.h"
 #include "harness/commands.h"
+#include "harness/interrupt.h"
 #include "harness/render_job.h"
 #include "harness/stress_runner.h"
 
@@ -44,8 +46,18 @@ int stress_command(const StressOptions& options) {
   check_stress_selection(options);
   require_writable_folder("--out", options.out);
   const Stopwatch stopwatch;
-  const std::vector<StressRow> rows = run_stress_cases(options);
+  std::optional<std::string> interrupted;
+  const std::vector<StressRow> rows = run_stress_cases(options, &interrupted);
   const double total = stopwatch.seconds();
+  if (interrupted) {
+    size_t ran = 0;
+    for (const StressRow& row : rows) ran += row.outcome.status != StressStatus::NotApplicable;
+    std::fprintf(stderr,
+                 "gibench: interrupted: %s finished; discarded the unfinished %s; nothing "
+                 "written (stress.json comes only from a whole run)\n",
+                 counted(ran, "case run").c_str(), interrupted->c_str());
+    return kInterruptedExitCode;
+  }
 
   json report;
   report["schema"] = "gibench-stress/1";

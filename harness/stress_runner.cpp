@@ -6,6 +6,8 @@
 #include "common/input_error.h"
 #include "common/nearest_name.h"
 #include "common/stopwatch.h"
+#include "harness/interrupt.h"
+#include "harness/progress_meter.h"
 
 namespace gibench {
 
@@ -53,7 +55,8 @@ void check_stress_selection(const StressOptions& options) {
   if (options.algorithm) find_algorithm(*options.algorithm);
 }
 
-std::vector<StressRow> run_stress_cases(const StressOptions& options) {
+std::vector<StressRow> run_stress_cases(const StressOptions& options,
+                                        std::optional<std::string>* interrupted) {
   check_stress_selection(options);
   std::vector<std::string> algorithms;
   if (options.algorithm) {
@@ -66,14 +69,22 @@ std::vector<StressRow> run_stress_cases(const StressOptions& options) {
   context.mutate = options.mutate;
   context.seed = options.seed;
 
-  std::vector<StressRow> rows;
+  // What runs, in order: a case without a scene once, one with a scene once per algorithm
+  // that can model it; the others are rows of their own that run nothing.
+  struct Planned {
+    const StressCase* stress_case;
+    std::string algorithm;
+    std::optional<StressRow> not_applicable;
+  };
+  std::vector<Planned> plan;
+  size_t runs = 0;
   for (const StressCase& c : stress_cases()) {
     if (!options.cases.empty() &&
         std::find(options.cases.begin(), options.cases.end(), c.name) == options.cases.end())
       continue;
     if (!c.scene) {
-      rows.push_back(run_one(c, context, "", options.mutate));
-      std::fprintf(stderr, "stress: %s done\n", c.name.c_str());
+      plan.push_back({&c, "", std::nullopt});
+      ++runs;
       continue;
     }
     // The scene decides who can model the case; a broken stress scene is a bad install.
@@ -88,14 +99,37 @@ std::vector<StressRow> run_stress_cases(const StressOptions& options) {
         StressRow row{c.name, c.family, c.criterion, algorithm, {}, 0.0};
         row.outcome.status = StressStatus::NotApplicable;
         row.outcome.detail = "lacks " + join_feature_names(missing);
-        rows.push_back(row);
+        plan.push_back({&c, algorithm, row});
         continue;
       }
-      rows.push_back(run_one(c, context, algorithm, options.mutate));
-      std::fprintf(stderr, "stress: %s / %s done (%.1f s)\n", c.name.c_str(), algorithm.c_str(),
-                   rows.back().seconds);
+      plan.push_back({&c, algorithm, std::nullopt});
+      ++runs;
     }
   }
+
+  // One step per case run (harness/progress_meter.h).
+  ProgressMeter meter("stress", "case", "cases");
+  const Stopwatch stopwatch;
+  size_t done = 0;
+  std::vector<StressRow> rows;
+  for (const Planned& p : plan) {
+    if (p.not_applicable) {
+      rows.push_back(*p.not_applicable);
+      continue;
+    }
+    const std::string name = p.stress_case->name + (p.algorithm.empty() ? "" : " / " + p.algorithm);
+    meter.update(static_cast<double>(done) / static_cast<double>(runs), done, stopwatch.seconds(),
+                 stopwatch.seconds(), name);
+    try {
+      rows.push_back(run_one(*p.stress_case, context, p.algorithm, options.mutate));
+    } catch (const Interrupted&) {
+      if (!interrupted) throw;
+      *interrupted = name;
+      return rows;
+    }
+    ++done;
+  }
+  meter.finish(done, stopwatch.seconds(), stopwatch.seconds());
   return rows;
 }
 

@@ -31,6 +31,10 @@ void check_stress_selection(const StressOptions& options);
 
 // Every selected case against every selected algorithm that can model it (and a
 // not_applicable row, naming the missing features, for those that cannot).
-std::vector<StressRow> run_stress_cases(const StressOptions& options);
+// With `interrupted` given, Ctrl-C (harness/interrupt.h) ends the run early: the rows so far
+// are returned and `interrupted` names the case that was running; without it, Interrupted
+// propagates.
+std::vector<StressRow> run_stress_cases(const StressOptions& options,
+                                        std::optional<std::string>* interrupted = nullptr);
 
 }  // namespace gibench

@@ -55,7 +55,7 @@ check "bad pins write nothing" no_files "$work/bad"
 # A rendered pin, made in steps with progress lines, then verified: it agrees.
 run reference --scene "$work/box.json" --resolution 8x8 --pin --spp 4096 --pinned-dir "$pins"
 check "rendered pin exits 0" [ "$status" -eq 0 ]
-check "rendered pin reports progress" stderr_has "box-8x8 (path): 4096/4096 passes (100%)"
+check "rendered pin reports progress" stderr_has "box-8x8 (path): done, 4096 passes in "
 run reference --verify --pinned-dir "$pins" --spp 256 --seeds 4
 check "verify of correct pins exits 0" [ "$status" -eq 0 ]
 check "verify prints a line per pin" stdout_has "agrees   box-8x8 (path vs path, 4 seeds x 256 passes"

@@ -10,7 +10,9 @@
 #include <functional>
 #include <random>
 
+#include "harness/interrupt.h"
 #include "harness/matrix_runner.h"
+#include "harness/progress_meter.h"
 #include "harness/render_session.h"
 #include "harness/time_budget.h"
 #include "scene_builders.h"
@@ -217,6 +219,51 @@ TEST_F(RenderSessionTest, TimeBudgetIsNeverCutShortAndCountsPrepare) {
   EXPECT_LT(progress_.advance_calls, 20u);
   EXPECT_EQ(checkpoints.back(), progress_.passes);
   EXPECT_EQ(checkpoints.size(), progress_.advance_calls);  // one after every call
+}
+
+// Ctrl-C (harness/interrupt.h) is seen between advance calls: the call in progress ends, no
+// other starts, and Interrupted reaches the caller.
+TEST_F(RenderSessionTest, InterruptStopsTheRunBetweenCalls) {
+  RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
+  session.prepare(Settings{}, 1);
+  EXPECT_THROW(session.run(Budget::of_samples(100), CheckpointSchedule::doubling(),
+                           [](const RenderProgress& progress, const Film&) {
+                             if (progress.passes == 2) set_interrupt_requested(true);
+                           }),
+               Interrupted);
+  set_interrupt_requested(false);
+  EXPECT_EQ(calls_, (std::vector<int>{1, 1}));
+  // Before prepare, too: nothing is prepared.
+  set_interrupt_requested(true);
+  RenderSession second(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
+  EXPECT_THROW(second.prepare(Settings{}, 1), Interrupted);
+  set_interrupt_requested(false);
+}
+
+// Shown on a meter, a sample budget runs in calls of at most 1% of its passes (each
+// reported), to the same count; without one, in one call.
+TEST_F(RenderSessionTest, ShownOnAMeterCallsAreShortAndReported) {
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  {
+    ProgressMeter meter("box", "pass", "passes", log, false, true);
+    RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
+    session.show_progress(&meter);
+    session.prepare(Settings{}, 1);
+    session.run(Budget::of_samples(1000), CheckpointSchedule::final_only());
+    EXPECT_EQ(session.progress().passes, 1000u);
+    EXPECT_EQ(session.film().total_samples(), 12u * 1000u);
+  }
+  EXPECT_EQ(calls_.front(), 1);
+  EXPECT_GE(calls_.size(), 100u);
+  for (const int passes : calls_) EXPECT_LE(passes, 10);
+  std::rewind(log);
+  std::string text;
+  for (int c = std::fgetc(log); c != EOF; c = std::fgetc(log)) text += static_cast<char>(c);
+  std::fclose(log);
+  EXPECT_NE(text.find("box: prepare ..."), std::string::npos) << text;
+  EXPECT_NE(text.find("box: 50% ("), std::string::npos) << text;
+  EXPECT_NE(text.find("box: done, 1000 passes"), std::string::npos) << text;
 }
 
 // The default matrix's cells must keep their time budgets; here a tiny one that runs in
