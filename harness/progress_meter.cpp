@@ -28,7 +28,7 @@ double seconds_now() {
 }
 
 std::string format_rate(double units, double seconds, const std::string& unit) {
-  if (!(seconds > 0.0)) return "";
+  if (!(seconds > 0.0) || !(units > 0.0)) return "";
   const double rate = units / seconds;
   if (rate >= 1e6) return fmt::format("{:.3g} M {}/s", rate / 1e6, unit);
   if (rate >= 1e3) return fmt::format("{:.3g} k {}/s", rate / 1e3, unit);

@@ -4,6 +4,8 @@
 #     the ETA) to stderr and none to stdout; --no-progress silences them;
 #   - SIGINT to a running `gibench render --time 30` ends it with exit code 130 within a few
 #     seconds, says what it discarded, and leaves no output or temporary file;
+#   - check and stress count their cases on stderr, and --no-progress silences them; SIGINT
+#     to a check during its second case: exit 130, the summary, no check.json;
 #   - SIGINT to a running `gibench matrix`, with the cells in a cell process (the default) and
 #     in process (--watchdog 0): exit 130, the summary, the completed cell kept (cell.json,
 #     its images, results.json listing it), the unfinished cell's folder gone, no temporary
@@ -154,6 +156,36 @@ matrix_interrupt matrix-supervised
 check "matrix: the reference line says built, and how long" grep -qE "^reference for $scenes/cornell-box.json: built in [0-9]+s " "$work/bg.err"
 matrix_interrupt matrix-in-process --watchdog 0
 check "matrix: the reference line says reused" grep -qF "reference for $scenes/cornell-box.json: reused from the store" "$work/bg.err"
+
+# check and stress count cases on stderr; --no-progress silences them. A check interrupted
+# in its second case says so and writes no check.json.
+cat >"$work/suite.json" <<JSON
+{"format": 1, "name": "tiny", "baselines": "baselines/tiny.json",
+ "reference": {"samples": 64, "seed": 0},
+ "cases": [
+   {"name": "quick", "scene": "$scenes/cornell-box.json", "resolution": [8, 8],
+    "algorithm": "whitted", "seeds": [1, 2, 3], "samples": 2, "gates": {"bias": {}}},
+   {"name": "slow", "scene": "$scenes/cornell-box.json", "resolution": [16, 16],
+    "algorithm": "path", "seeds": [1, 2, 3], "samples": 1000000, "gates": {"bias": {}}}]}
+JSON
+run check --suite "$work/suite.json" --case quick --out "$work/c1" --store "$work/store"
+check "check: progress on stderr" stderr_has "check tiny: done, 1 case in "
+check "check: no progress on stdout" no_progress_lines "$work/stdout"
+run check --suite "$work/suite.json" --case quick --out "$work/c2" --store "$work/store" --no-progress
+check "check --no-progress: no progress lines" no_progress_lines "$work/stderr"
+start_bg check --suite "$work/suite.json" --out "$work/c3" --store "$work/store"
+check "interrupted check: reached the second case" wait_for "check tiny: 50% (1 case" 120
+sleep 1.5
+interrupt 15
+check "interrupted check: exit 130" [ "$status" -eq 130 ]
+check "interrupted check: within a few seconds" [ "$elapsed" -le 8 ]
+check "interrupted check: says what it discarded" bg_has "1 case of 2 finished; discarded the unfinished case slow"
+check "interrupted check: no check.json" [ ! -e "$work/c3/check.json" ]
+run stress --case one-photon --out "$work/s1"
+check "stress: progress on stderr" stderr_has "stress: done, 2 cases in "
+check "stress: no progress on stdout" no_progress_lines "$work/stdout"
+run stress --case one-photon --out "$work/s2" --no-progress
+check "stress --no-progress: no progress lines" no_progress_lines "$work/stderr"
 
 echo "progress_interrupt: $passed passed, $failed failed"
 [ "$failed" -eq 0 ]
