@@ -815,7 +815,9 @@ MatrixSummary run_matrix(const MatrixConfig& config, const MatrixOptions& option
     if (terminal && show_progress) std::fprintf(stderr, "\n");
     summary.interrupted = true;
     if (running && committed_cell(options.out, *running)) {
-      ++summary.cells_computed;  // committed by its process just before it was stopped
+      // Committed by its process just before that was stopped: a cell like the others.
+      ++summary.cells_computed;
+      if (!single_cell) assemble_results(config, mine, options.out, shard, Assembly::AfterCell);
     } else if (running) {
       summary.interrupted_cell = running->id;
       std::error_code ignored;
