@@ -45,6 +45,7 @@ find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tinyobjloader REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)  # the report's packed images (reports/half_float.h)
 # OpenImageIO's CMake config is broken on Debian 12: its imported target lists
 # /usr/include/opencv4 as an include folder, which exists only when OpenCV's headers are
 # installed, so CMake's generate step fails. Its pkg-config file is correct; use that.

@@ -34,7 +34,7 @@ add_library(gibench_reports STATIC
   table_cells.cpp
   ${report_assets_header}
 )
-target_link_libraries(gibench_reports PUBLIC gibench_common PRIVATE gibench_warnings)
+target_link_libraries(gibench_reports PUBLIC gibench_common PRIVATE ZLIB::ZLIB gibench_warnings)
 add_dependencies(gibench_reports gibench_version_header)
 # The report links docs/stress.md of this source tree when it is there (report_writer.cpp).
 target_compile_definitions(gibench_reports PRIVATE

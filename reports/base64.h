@@ -5,9 +5,12 @@
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace gibench {
 
 std::string base64_encode(std::span<const uint8_t> bytes);
+// The inverse; throws std::runtime_error on a character outside the alphabet.
+std::vector<uint8_t> base64_decode(const std::string& text);
 
 }  // namespace gibench

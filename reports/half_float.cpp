@@ -1,8 +1,11 @@
 #include "reports/half_float.h"
 
+#include <zlib.h>
+
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "reports/base64.h"
 
@@ -50,8 +53,7 @@ float half_to_float(uint16_t bits) {
 
 HalfImage encode_half_image(std::span<const float> values) {
   HalfImage out;
-  std::vector<uint8_t> bytes;
-  bytes.reserve(values.size() * 2);
+  out.halves.reserve(values.size());
   for (float v : values) {
     if (!std::isfinite(v)) {
       ++out.nonfinite_values;
@@ -59,12 +61,47 @@ HalfImage encode_half_image(std::span<const float> values) {
       ++out.saturated_values;
       v = std::copysign(kLargestHalf, v);
     }
-    const uint16_t h = float_to_half(v);
-    bytes.push_back(static_cast<uint8_t>(h & 0xFFu));
-    bytes.push_back(static_cast<uint8_t>(h >> 8));
+    out.halves.push_back(float_to_half(v));
   }
-  out.base64 = base64_encode(bytes);
+  const size_t n = out.halves.size();
+  std::vector<uint8_t> planes(2 * n);
+  for (size_t i = 0; i < n; ++i) {
+    planes[i] = static_cast<uint8_t>(out.halves[i] & 0xFFu);
+    planes[n + i] = static_cast<uint8_t>(out.halves[i] >> 8);
+  }
+  uLongf size = compressBound(static_cast<uLong>(planes.size()));
+  std::vector<uint8_t> deflated(size);
+  if (compress2(deflated.data(), &size, planes.data(), static_cast<uLong>(planes.size()),
+                Z_BEST_COMPRESSION) != Z_OK)
+    throw std::runtime_error("zlib could not deflate a report image");
+  deflated.resize(size);
+  out.packed = base64_encode(deflated);
   return out;
+}
+
+std::vector<uint16_t> unpack_halves(const std::string& packed) {
+  const std::vector<uint8_t> deflated = base64_decode(packed);
+  std::vector<uint8_t> planes;
+  z_stream stream{};
+  if (inflateInit(&stream) != Z_OK) throw std::runtime_error("zlib: inflateInit failed");
+  stream.next_in = const_cast<Bytef*>(deflated.data());
+  stream.avail_in = static_cast<uInt>(deflated.size());
+  int status = Z_OK;
+  uint8_t chunk[1 << 14];
+  while (status == Z_OK) {
+    stream.next_out = chunk;
+    stream.avail_out = sizeof(chunk);
+    status = inflate(&stream, Z_NO_FLUSH);
+    planes.insert(planes.end(), chunk, chunk + (sizeof(chunk) - stream.avail_out));
+  }
+  inflateEnd(&stream);
+  if (status != Z_STREAM_END || planes.size() % 2 != 0)
+    throw std::runtime_error("not a packed half image");
+  const size_t n = planes.size() / 2;
+  std::vector<uint16_t> halves(n);
+  for (size_t i = 0; i < n; ++i)
+    halves[i] = static_cast<uint16_t>(planes[i] | (planes[n + i] << 8));
+  return halves;
 }
 
 }  // namespace gibench

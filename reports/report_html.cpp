@@ -35,8 +35,8 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
               {"noise_floor", scene.reference.noise_floor_rel_mse},
               {"noise_tie_below", kReferenceNoiseFactor * scene.reference.noise_floor_rel_mse},
               {"problem", images.problem}};
-  out["reference"] = {{"rgb", images.reference_rgb_half_base64},
-                      {"variance", images.reference_variance_half_base64},
+  out["reference"] = {{"rgb", images.reference_rgb_packed},
+                      {"variance", images.reference_variance_packed},
                       {"exr", images.reference_exr_href}};
   json variants = json::array();
   for (size_t v = 0; v < data.variants.size(); ++v)
@@ -50,12 +50,12 @@ json scene_page_data(const ReportData& data, size_t s, const SceneImages& images
       for (const ViewerImage& image : images.by_budget[b])
         list.push_back({{"variant", image.variant},
                         {"seed", image.seed},
-                        {"rgb", image.rgb_half_base64},
+                        {"rgb", image.rgb_packed},
                         {"exr", image.exr_href},
                         {"saturated", image.saturated_values},
                         {"rel_mse", finite_or_null(image.rel_mse)},
                         {"problem", image.problem},
-                        {"sigma", image.sigma_half_base64},
+                        {"sigma", image.sigma_packed},
                         {"sigma_seeds", image.sigma_seeds},
                         {"sigma_problem", image.sigma_problem}});
     budgets.push_back({{"label", data.budgets[b].label},

@@ -16,8 +16,8 @@ namespace gibench {
 struct ViewerImage {
   std::string variant;
   uint64_t seed = 0;
-  std::string rgb_half_base64;  // empty when `problem` says why
-  std::string exr_href;         // relative to the report file
+  std::string rgb_packed;  // empty when `problem` says why
+  std::string exr_href;    // relative to the report file
   size_t saturated_values = 0;
   double rel_mse = 0.0;  // the cell's final relMSE (full precision, from results.json)
   std::string problem;
@@ -25,17 +25,17 @@ struct ViewerImage {
   // mean over R, G, B: the standard error of the one seed shown (docs/report.md, "Per-pixel
   // standard error"). Base64 half; empty when fewer than two seeds have an image, and
   // `sigma_problem` says why.
-  std::string sigma_half_base64;
+  std::string sigma_packed;
   size_t sigma_seeds = 0;  // the seeds it was estimated from
   std::string sigma_problem;
 };
 
 struct SceneImages {
   int width = 0, height = 0;
-  std::string reference_rgb_half_base64;  // empty when `problem` says why
+  std::string reference_rgb_packed;  // empty when `problem` says why
   // The reference's variance of the mean per channel: the viewer shows its relative
   // variance as the reference's own error map. Empty when the reference has none.
-  std::string reference_variance_half_base64;
+  std::string reference_variance_packed;
   std::string reference_exr_href;
   std::string problem;
   std::vector<std::vector<ViewerImage>> by_budget;  // [budget][variant], variants in order

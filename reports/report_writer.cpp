@@ -91,7 +91,7 @@ void seed_sigma(const ReportData& data, const std::vector<const ReportCell*>& ce
   std::vector<float> sigma(pixels);
   for (size_t p = 0; p < pixels; ++p)
     sigma[p] = static_cast<float>(std::sqrt(m2[p] / static_cast<double>(seeds - 1)));
-  image.sigma_half_base64 = encode_half_image(sigma).base64;
+  image.sigma_packed = encode_half_image(sigma).packed;
 }
 
 ViewerImage cell_image(const ReportData& data, const std::vector<const ReportCell*>& cells,
@@ -129,7 +129,7 @@ ViewerImage cell_image(const ReportData& data, const std::vector<const ReportCel
                                   pixels.height, width, height);
     } else {
       const HalfImage half = encode_half_image(rgb);
-      image.rgb_half_base64 = half.base64;
+      image.rgb_packed = half.packed;
       image.saturated_values = half.saturated_values;
       seed_sigma(data, cells, rgb, chosen, width, height, image);
     }
@@ -174,10 +174,10 @@ SceneImages load_scene_images(const ReportData& data, size_t s, const fs::path& 
     }
     out.width = reference.width;
     out.height = reference.height;
-    out.reference_rgb_half_base64 = encode_half_image(rgb).base64;
+    out.reference_rgb_packed = encode_half_image(rgb).packed;
     const std::vector<float> variance =
         channels(reference, {"variance.R", "variance.G", "variance.B"});
-    if (!variance.empty()) out.reference_variance_half_base64 = encode_half_image(variance).base64;
+    if (!variance.empty()) out.reference_variance_packed = encode_half_image(variance).packed;
   } catch (const std::exception& e) {
     out.problem = e.what();
     return out;
@@ -203,9 +203,9 @@ ReportResult write_report(const fs::path& folder, const std::optional<fs::path>&
   std::vector<SceneImages> images;
   for (size_t s = 0; s < data.scenes.size(); ++s) {
     images.push_back(load_scene_images(data, s, report_dir, report_files));
-    result.images += !images.back().reference_rgb_half_base64.empty();
+    result.images += !images.back().reference_rgb_packed.empty();
     for (const auto& row : images.back().by_budget)
-      for (const ViewerImage& image : row) result.images += !image.rgb_half_base64.empty();
+      for (const ViewerImage& image : row) result.images += !image.rgb_packed.empty();
   }
   ReportPageInfo info{utc_now(), std::string(GIBENCH_CODE_VERSION), ""};
   const fs::path stress_docs = fs::path(GIBENCH_REPORT_DOCS_DIR) / "stress.md";

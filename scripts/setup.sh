@@ -9,7 +9,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config git
   libembree-dev libtbb-dev
-  libopenimageio-dev libopenexr-dev
+  libopenimageio-dev libopenexr-dev zlib1g-dev
   libglm-dev nlohmann-json3-dev
   libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev libnanoflann-dev
   libgtest-dev libbenchmark-dev

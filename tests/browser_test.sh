@@ -141,13 +141,16 @@ fi
 # Headless Chromium: --no-sandbox because tests run as root; no background networking,
 # component updates or sync, because a test machine reaches no outside host and Chromium
 # would log every refused connection; --disable-dev-shm-usage because containers often have
-# a tiny /dev/shm.
+# a tiny /dev/shm. --virtual-time-budget: the page unpacks its images asynchronously
+# (DecompressionStream, reports/assets/hdr_image.js) before the self-test runs, and
+# --dump-dom alone would dump the DOM at the load event, before the verdict exists; with a
+# virtual-time budget Chromium waits until the page has no pending work (or the budget ends).
 browser() {
   local profile
   profile=$(mktemp -d -p "$work")
   timeout 60 "$chromium_bin" --headless --no-sandbox --disable-gpu --disable-quic \
     --no-first-run --disable-background-networking --disable-component-update --disable-sync \
-    --disable-dev-shm-usage \
+    --disable-dev-shm-usage --virtual-time-budget=30000 \
     --user-data-dir="$profile" "$@" 2>>"$work/chromium.log"
 }
 verdict() {  # verdict FILE [WIDTH,HEIGHT]: the self-test's line from the dumped DOM

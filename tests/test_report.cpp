@@ -111,8 +111,10 @@ TEST(HalfFloat, ImageEncodingIsLittleEndianAndSaturates) {
   const HalfImage image = encode_half_image(values);
   EXPECT_EQ(image.saturated_values, 2u);
   EXPECT_EQ(image.nonfinite_values, 0u);
-  const uint8_t expected[] = {0x00, 0x3C, 0xFF, 0x7B, 0xFF, 0xFB};
-  EXPECT_EQ(image.base64, base64_encode(expected));
+  const std::vector<uint16_t> expected = {0x3C00, 0x7BFF, 0xFBFF};
+  EXPECT_EQ(image.halves, expected);
+  EXPECT_EQ(unpack_halves(image.packed), expected);
+  EXPECT_THROW(unpack_halves(base64_encode(std::vector<uint8_t>{1, 2, 3})), std::runtime_error);
 }
 
 TEST(Convergence, LogLogSlopeOfAPowerLaw) {
@@ -357,23 +359,6 @@ TEST(ReportHtml, EveryResultsStringIsEscaped) {
   EXPECT_EQ(html.find("//cdn"), std::string::npos);
 }
 
-std::vector<uint8_t> base64_decode(const std::string& text) {
-  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  std::vector<uint8_t> out;
-  uint32_t bits = 0;
-  int count = 0;
-  for (char c : text) {
-    if (c == '=') break;
-    bits = (bits << 6) | static_cast<uint32_t>(alphabet.find(c));
-    count += 6;
-    if (count >= 8) {
-      count -= 8;
-      out.push_back(static_cast<uint8_t>((bits >> count) & 0xff));
-    }
-  }
-  return out;
-}
-
 // The viewer's per-pixel standard error of a variant (docs/report.md, "Per-pixel standard
 // error"): the standard deviation over the seeds' images of each pixel's RGB mean.
 TEST_F(ReportFolderTest, SigmaIsTheSpreadOverSeedsOfTheRgbMean) {
@@ -397,8 +382,8 @@ TEST_F(ReportFolderTest, SigmaIsTheSpreadOverSeedsOfTheRgbMean) {
   ASSERT_TRUE(image.problem.empty()) << image.problem;
   EXPECT_EQ(image.sigma_seeds, 2u);
   EXPECT_TRUE(image.sigma_problem.empty());
-  const std::vector<uint8_t> bytes = base64_decode(image.sigma_half_base64);
-  ASSERT_EQ(bytes.size(), 2u * 8u * 8u);
+  const std::vector<uint16_t> halves = unpack_halves(image.sigma_packed);
+  ASSERT_EQ(halves.size(), 8u * 8u);
   std::vector<FloatImage> seeds;
   for (const ReportCell* cell : data.group(0, "path", 0))
     seeds.push_back(read_image(data.folder / cell->exr));
@@ -413,7 +398,7 @@ TEST_F(ReportFolderTest, SigmaIsTheSpreadOverSeedsOfTheRgbMean) {
              3.0;
     }
     const double expected = std::abs(m[0] - m[1]) / std::sqrt(2.0);  // s of two values
-    const float got = half_to_float(static_cast<uint16_t>(bytes[2 * p] | (bytes[2 * p + 1] << 8)));
+    const float got = half_to_float(halves[p]);
     EXPECT_NEAR(got, expected, 1e-3 * expected + 1e-7) << "pixel " << p;
     spread += expected > 0.0;
   }
@@ -431,7 +416,7 @@ TEST_F(ReportFolderTest, SigmaIsTheSpreadOverSeedsOfTheRgbMean) {
   }
   const ViewerImage lone =
       load_scene_images(one, 0, root_ / "out", root_ / "out" / "report-files").by_budget[0][0];
-  EXPECT_TRUE(lone.sigma_half_base64.empty());
+  EXPECT_TRUE(lone.sigma_packed.empty());
   EXPECT_EQ(lone.sigma_seeds, 1u);
   EXPECT_NE(lone.sigma_problem.find("one seed"), std::string::npos) << lone.sigma_problem;
 }

@@ -1,4 +1,4 @@
-// HDR images on the page: little-endian IEEE half RGB (base64) decoded to floats, the sRGB
+// HDR images on the page: IEEE half RGB (packed, reports/half_float.h) decoded to floats, the sRGB
 // transfer function for tone mapping (display = sRGB_OETF(linear × 2^exposure)), and the
 // viridis colour map of the error maps.
 
@@ -15,13 +15,40 @@ for (let h = 0; h < 65536; h++) {
   HALF_TO_FLOAT[h] = sign * value;
 }
 
-function decodeHalfBase64(text) {
-  const bytes = atob(text);
-  const out = new Float32Array(bytes.length >> 1);
-  for (let i = 0; i < out.length; i++) {
-    out[i] = HALF_TO_FLOAT[bytes.charCodeAt(2 * i) | (bytes.charCodeAt(2 * i + 1) << 8)];
-  }
+// The packing of reports/half_float.h undone: base64, then zlib inflate by the browser's own
+// DecompressionStream (no library, works from file://), then the low-byte and high-byte
+// planes joined into halves.
+async function unpackHalves(text) {
+  const binary = atob(text);
+  const deflated = new Uint8Array(binary.length);
+  for (let i = 0; i < binary.length; i++) deflated[i] = binary.charCodeAt(i);
+  const stream = new Blob([deflated]).stream().pipeThrough(new DecompressionStream('deflate'));
+  const planes = new Uint8Array(await new Response(stream).arrayBuffer());
+  const n = planes.length >> 1;
+  const out = new Float32Array(n);
+  for (let i = 0; i < n; i++) out[i] = HALF_TO_FLOAT[planes[i] | (planes[n + i] << 8)];
   return out;
+}
+
+// Every packed image of the page's data unpacked in place (a Float32Array where the text
+// was), before any viewer draws.
+async function unpackAllImages(data) {
+  const jobs = [];
+  const unpack = (owner, key) => {
+    if (typeof owner[key] === 'string' && owner[key] !== '')
+      jobs.push(unpackHalves(owner[key]).then((values) => { owner[key] = values; }));
+  };
+  for (const scene of data.scenes) {
+    if (!scene.reference) continue;
+    unpack(scene.reference, 'rgb');
+    unpack(scene.reference, 'variance');
+    for (const budget of scene.budgets || [])
+      for (const image of budget.images || []) {
+        unpack(image, 'rgb');
+        unpack(image, 'sigma');
+      }
+  }
+  await Promise.all(jobs);
 }
 
 // IEC 61966-2-1 sRGB transfer function, as common/image_io's PNG previews use.

@@ -47,8 +47,9 @@ class Viewer {
     return budgets.length - 1;
   }
 
-  decode(key, text) {
-    if (!this.decoded.has(key)) this.decoded.set(key, decodeHalfBase64(text));
+  decode(key, values) {
+    // unpackAllImages (hdr_image.js) has made each image a Float32Array already.
+    if (!this.decoded.has(key)) this.decoded.set(key, values);
     return this.decoded.get(key);
   }
   cached(key, make) {

@@ -18,32 +18,35 @@ window.addEventListener('unhandledrejection', (event) => {
 });
 
 let data = null;
-try {
-  data = JSON.parse(document.getElementById('gibench-data').textContent);
-  document.querySelectorAll('.viewer').forEach((root) => {
-    const scene = data.scenes[Number(root.dataset.scene)];
-    if (!scene.reference.rgb) {
-      root.appendChild(element('p', {class: 'bad'},
-                               'No images: ' + (scene.problem || 'the reference is missing')));
-      return;
-    }
-    viewers.push(new Viewer(root, scene));
-  });
-  if (viewers.length > 0) activate(viewers[0]);
-  document.querySelectorAll('canvas.plot').forEach((canvas) => {
-    drawPlot(canvas, data.scenes[Number(canvas.dataset.scene)]);
-    attachReadout(canvas);
-  });
-} catch (e) {
-  pageErrors.push('start-up: ' + (e && e.stack ? e.stack : String(e)));
-}
-
-if (window.location.hash === '#selftest') {
+(async () => {
   try {
-    selfTest();
+    data = JSON.parse(document.getElementById('gibench-data').textContent);
+    await unpackAllImages(data);
+    document.querySelectorAll('.viewer').forEach((root) => {
+      const scene = data.scenes[Number(root.dataset.scene)];
+      if (!scene.reference.rgb) {
+        root.appendChild(element('p', {class: 'bad'},
+                                 'No images: ' + (scene.problem || 'the reference is missing')));
+        return;
+      }
+      viewers.push(new Viewer(root, scene));
+    });
+    if (viewers.length > 0) activate(viewers[0]);
+    document.querySelectorAll('canvas.plot').forEach((canvas) => {
+      drawPlot(canvas, data.scenes[Number(canvas.dataset.scene)]);
+      attachReadout(canvas);
+    });
   } catch (e) {
-    const out = document.getElementById('selftest-result');
-    out.textContent = 'SELFTEST FAIL ' + JSON.stringify({ok: false, exception: String(e && e.stack || e)});
-    out.hidden = false;
+    pageErrors.push('start-up: ' + (e && e.stack ? e.stack : String(e)));
   }
-}
+
+  if (window.location.hash === '#selftest') {
+    try {
+      selfTest();
+    } catch (e) {
+      const out = document.getElementById('selftest-result');
+      out.textContent = 'SELFTEST FAIL ' + JSON.stringify({ok: false, exception: String(e && e.stack || e)});
+      out.hidden = false;
+    }
+  }
+})();
