@@ -145,11 +145,9 @@ MatrixConfig load_matrix_config(const fs::path& file) {
 }
 
 MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
-  // Sized to finish in under ten minutes on a 2-core machine: every algorithm variant, on the
-  // Cornell box, its spheres variant, the furnace, a point-light caustic (where photon
-  // mapping shines and the path tracer cannot go), a room lit through a door ajar (where
-  // camera paths rarely find the light) and a glass ball's caustic on a table seen directly
-  // and through the glass, at 128x128, at two equal-sample and two
+  // Sized to finish in well under five minutes on a 2-core machine: every algorithm variant, on the
+  // Cornell box, its spheres variant, the furnace and a point-light caustic (where photon
+  // mapping shines and the path tracer cannot go), at 128x128, at two equal-sample and two
   // equal-time budgets, two seeds each. A time budget covers prepare + render and ends within
   // 5% of its seconds only when one pass is finer than that, so the coarse-grained
   // algorithms run with finer passes than their defaults: SPPM traces 20,000 photons per pass
@@ -157,13 +155,14 @@ MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
   // gathers with one ray per camera sample (a pass of 1 sample per pixel with 8 gather rays
   // takes about 0.6 s at this resolution, longer than the shorter budget allows). The
   // references are the committed pins (docs/references.md), so no reference is rendered:
-  // measured at 3 min 11 s on 2 cores (docs/performance.md, "The matrix harness").
+  // measured at 4 min 43 s on 2 cores (docs/performance.md, "The matrix harness"). The
+  // scenes of hard light transport (door-ajar, glass-table) have their own shipped matrix,
+  // scenes/matrices/light-transport.json, which would double this one's time.
   const json config = {
       {"format", 1},
       {"name", "default"},
       {"scenes",
-       {"cornell-box.json", "cornell-spheres.json", "furnace.json", "caustic-point.json",
-        "door-ajar.json", "glass-table.json"}},
+       {"cornell-box.json", "cornell-spheres.json", "furnace.json", "caustic-point.json"}},
       {"resolution", {128, 128}},
       {"algorithms",
        {{{"name", "path"}},

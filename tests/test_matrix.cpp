@@ -607,5 +607,20 @@ TEST(MatrixDefault, EmbeddedDefaultIsValid) {
   for (const auto& scene : config.scenes) EXPECT_TRUE(fs::exists(scene)) << scene;
 }
 
+// The shipped matrix of the hard light-transport scenes: it parses, and every scene has its
+// pin at the matrix's resolution, so a run renders no reference.
+TEST(MatrixDefault, ShippedLightTransportMatrixHasItsPins) {
+  const MatrixConfig config =
+      load_matrix_config(fs::path(GIBENCH_SCENES_DIR) / "matrices" / "light-transport.json");
+  ASSERT_TRUE(config.reference_pinned_folder);
+  EXPECT_EQ(config.scenes.size(), 3u);
+  for (const auto& scene : config.scenes) {
+    ASSERT_TRUE(fs::exists(scene)) << scene;
+    const fs::path pin =
+        *config.reference_pinned_folder / (scene.stem().string() + "-128x128") / "reference.exr";
+    EXPECT_TRUE(fs::exists(pin)) << pin;
+  }
+}
+
 }  // namespace
 }  // namespace gibench
