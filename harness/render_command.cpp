@@ -2,6 +2,7 @@
 #include <vector>
 
 #include "algorithms/registry.h"
+#include "common/counted.h"
 #include "common/image_io.h"
 #include "common/input_error.h"
 #include "common/output_folder.h"
@@ -34,11 +35,12 @@ int render_one(const RenderRequest& request, const RenderOutputOptions& options,
   write_text_file_atomically(sidecar, outcome.record.dump(2) + "\n");
   written.insert(written.end(), {exr, png, sidecar});
   const auto& t = outcome.record["time_seconds"];
-  std::printf("%s: %s, %llu %s in %.3f s (prepare %.3f s) -> %s\n", request.algorithm.c_str(),
+  std::printf("%s: %s, %s in %.3f s (prepare %.3f s) -> %s\n", request.algorithm.c_str(),
               outcome.record["scene"]["name"].get<std::string>().c_str(),
-              static_cast<unsigned long long>(outcome.record["passes"].get<uint64_t>()),
-              outcome.record["pass_unit"].get<std::string>().c_str(), t["render"].get<double>(),
-              t["prepare"].get<double>(), exr.string().c_str());
+              counted_unit(outcome.record["passes"].get<uint64_t>(),
+                           outcome.record["pass_unit"].get<std::string>())
+                  .c_str(),
+              t["render"].get<double>(), t["prepare"].get<double>(), exr.string().c_str());
   if (outcome.failed) {
     std::fprintf(stderr, "gibench: error: %s: %s\n", request.algorithm.c_str(),
                  outcome.record["failure"].get<std::string>().c_str());

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <string>
 
+#include "common/counted.h"
+
 namespace gibench {
 namespace {
 
@@ -89,6 +91,18 @@ TEST(ProgressMeter, DurationsRead) {
   EXPECT_EQ(format_duration(125.0), "2m05s");
   EXPECT_EQ(format_duration(4020.0), "1h07m");
   EXPECT_EQ(format_duration(-1.0), "?");
+}
+
+TEST(Counted, NounsTakeThePluralExceptForOne) {
+  EXPECT_EQ(counted(1, "sample"), "1 sample");
+  EXPECT_EQ(counted(2, "sample"), "2 samples");
+  EXPECT_EQ(counted(0, "pass", "passes"), "0 passes");
+  EXPECT_EQ(counted_unit(1, "sample per pixel"), "1 sample per pixel");
+  EXPECT_EQ(counted_unit(64, "sample per pixel"), "64 samples per pixel");
+  EXPECT_EQ(counted_unit(3, "pass (visible points and a photon pass)"),
+            "3 passes (visible points and a photon pass)");
+  EXPECT_EQ(counted_unit(6, "mutation per pixel"), "6 mutations per pixel");
+  EXPECT_EQ(counted_unit(2, "iteration"), "2 iterations");
 }
 
 }  // namespace
