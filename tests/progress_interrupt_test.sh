@@ -33,7 +33,7 @@ check "render: a tenth's line on stderr" grep -qE '^path cornell-box: 50% \(' "$
 check "render: the last line on stderr" stderr_has "path cornell-box: done, 200 passes in "
 check "render: prepare on stderr" stderr_has "path cornell-box: prepare took "
 check "render: no progress on stdout" no_progress_lines "$work/stdout"
-check "render: its summary still on stdout" stdout_has "200 sample per pixel"
+check "render: its summary still on stdout" stdout_has "200 samples per pixel"
 check "render: a dozen lines, not hundreds" [ "$(wc -l <"$work/stderr")" -le 14 ]
 check "render: no terminal control in a log" bash -c "! grep -q $'\r' '$work/stderr'"
 run render --scene "$scenes/cornell-box.json" --algorithm path --spp 200 --resolution 16x16 \
