@@ -31,8 +31,8 @@ class Film {
 
   // Not thread-safe per pixel: algorithms give each pixel to one thread at a time (tiles).
   void add_sample(int x, int y, const Color& value);
-  // Adds a whole-pixel estimate made of `samples` samples with the given sums (used by
-  // algorithms whose pass produces a pixel value rather than single samples).
+  // The pixel's accumulator itself, for algorithms whose pass produces a whole-pixel estimate
+  // rather than single samples (SPPM overwrites its sums each pass); same threading rule.
   PixelAccumulator& pixel(int x, int y) { return pixels_[index(x, y)]; }
   const PixelAccumulator& pixel(int x, int y) const { return pixels_[index(x, y)]; }
 

@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <set>
+#include <stdexcept>
 
 #include "algorithms/registry.h"
 #include "common/accel.h"
@@ -64,7 +65,9 @@ double metric_value(const ImageMetrics& m, const std::string& metric) {
   if (metric == "rel_mse") return m.rel_mse;
   if (metric == "mse") return m.mse;
   if (metric == "mape") return m.mape;
-  return m.rel_mse_trimmed;
+  if (metric == "rel_mse_trimmed") return m.rel_mse_trimmed;
+  // The suite parser accepts only the names above; anything else is a bug, not a default.
+  throw std::logic_error("metric_value: unknown metric '" + metric + "'");
 }
 
 // Checkpoints: 1, 2, 4, … up to the case's samples, the samples themselves and the error

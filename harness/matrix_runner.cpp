@@ -71,7 +71,11 @@ json metrics_json(const ImageMetrics& m) {
 
 json machine_context() {
   json context = provenance_context();
+#if defined(__clang__)
+  context["compiler"] = "clang " __clang_version__;
+#else
   context["compiler"] = "g++ " __VERSION__;
+#endif
   context["libraries"] = {{"embree", RTC_VERSION_STRING},
                           {"tbb", TBB_VERSION_STRING},
                           {"openimageio", image_library_version()}};
