@@ -38,6 +38,9 @@ let data = null;
     });
   } catch (e) {
     pageErrors.push('start-up: ' + (e && e.stack ? e.stack : String(e)));
+    // Said on the page too: a browser without DecompressionStream shows tables but no images.
+    document.body.prepend(element('p', {class: 'bad'},
+                                  'The images could not be shown: ' + String(e && e.message || e)));
   }
 
   if (window.location.hash === '#selftest') {
