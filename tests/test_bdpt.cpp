@@ -392,12 +392,16 @@ double luminance(const dvec3& c) {
 }
 
 TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
-  // Per pass, each pixel's estimate is one sample of a batch mean over independent chains
-  // (metropolis_light_transport.h), so the per-pixel Z-test uses the film's own variance.
-  // Measured (256 passes, 32 x 32): image means within 0.03% of the pins, b within 0.06% of
-  // the pin's mean luminance, 99.9% and 100% of the pixel tests pass, acceptance 0.91 and
-  // 0.83. A wrong b (the image scaled by 0.97, which is what a 3% error
-  // in b does) must fail the image mean and the b test.
+  // Each pixel's samples are the estimates of independent chains (metropolis_light_transport.h),
+  // so the per-pixel Z-test uses the film's own variance: a batch mean over chains.
+  // Measured (256 passes, 32 x 32, 16 chains): image means 0.02% and 0.15% off the pins, b
+  // 0.01% and 0.13% off the pins' mean luminance, 99.97% and 99.93% of the pixel tests pass
+  // (worst |z| 5.1 and 5.7: 16 chains give the variance 15 degrees of freedom), acceptance
+  // 0.91 and 0.83. A wrong b (the image scaled by 0.97, which is what a 3% error in b does)
+  // must fail the image mean and the b test. Chains that share their random numbers are not
+  // independent, and their spread understates the variance: with every chain on chain 0's
+  // mutation and acceptance streams, caustic-point's pixel tests pass only 94.0% (worst |z|
+  // 10.6), and the test fails.
   const double critical = testing::critical_z(0.01, 4);
   for (const char* file : {"cornell-box.json", "caustic-point.json"}) {
     SCOPED_TRACE(file);
@@ -421,9 +425,9 @@ TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
     EXPECT_LT(std::fabs(z_mean(1.0)), critical) << got.mean.g << " vs " << want.g;
     EXPECT_GT(std::fabs(z_mean(0.97)), critical) << "a 3% error in b went unnoticed";
     // b = ∫ y(u) du: the mean luminance of one bidirectional sample, which is the image's mean
-    // luminance. Each pass's bootstrap has one state per pixel; their mean over the passes
+    // luminance. The chains' bootstraps and large steps sample y independently; their mean
     // has a standard error of about the image's own.
-    const double b = run.stats.at("b_mean_over_passes").get<double>();
+    const double b = run.stats.at("b_estimate").get<double>();
     const double expected_b = luminance(want);
     EXPECT_LT(std::fabs(b / expected_b - 1.0), 0.01) << b << " vs " << expected_b;
     EXPECT_GT(std::fabs(0.97 * b / expected_b - 1.0), 0.01);
@@ -447,14 +451,14 @@ TEST(Mlt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
   Film film(20, 20);
   split->advance(film, 2);
   split->advance(film, 4);
-  // Memory: at least the bootstrap's cumulative weights and the pass's own-value image.
-  EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(),
-            20u * 20u * (sizeof(double) + sizeof(Color)));
+  // Memory: at least the chains' histograms, one colour in double precision per pixel each.
+  EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(), 16u * 20u * 20u * sizeof(dvec3));
   for (int y = 0; y < 20; ++y) {
     for (int x = 0; x < 20; ++x) {
       ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
       ASSERT_EQ(one.mean(x, y), film.mean(x, y)) << x << "," << y;
-      ASSERT_EQ(one.pixel(x, y).samples, 6u);
+      ASSERT_EQ(one.pixel(x, y).samples, 16u) << "one sample per chain";
+      ASSERT_EQ(one.pixel(x, y).sum_of_squares[1], film.pixel(x, y).sum_of_squares[1]);
     }
   }
 }

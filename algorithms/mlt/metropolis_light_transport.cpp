@@ -5,39 +5,31 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <cmath>
 #include <utility>
 #include <vector>
 
 #include "algorithms/bdpt/bidirectional_path_tracer.h"
 #include "common/primary_samples.h"
-#include "common/splat_pass.h"
 #include "common/tile_renderer.h"
 
 namespace gibench {
 
 namespace {
 
-// Sampler streams of one pass: the bootstrap states' initial numbers, the chains' choices
-// (start state, acceptance) and the chains' mutations.
+// Sampler streams: the bootstrap states' initial numbers, the chains' choices (start state,
+// acceptance) and the chains' mutations.
 constexpr uint64_t kStateStream = 10, kChainStream = 12, kMutationStream = 13;
 constexpr int kStreams = 3;  // camera subpath, light subpath, connections
+// Each chain's own bootstrap: N_pixels / chains states, and never fewer than this, so that a
+// chain of a small image still starts from a choice among many states.
+constexpr uint64_t kMinBootstrapPerChain = 64;
+
+using State = MetropolisLightTransport::State;
 
 float luminance(const Color& c) {
   return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
 }
-
-// What a state u maps to: its pixel contributions and their total luminance y(u).
-struct State {
-  std::vector<std::pair<uint32_t, Color>> contributions;
-  float y = 0.0f;
-  size_t bytes() const { return contributions.capacity() * sizeof(contributions[0]); }
-};
-
-struct Scratch {
-  bdpt::SampleScratch sample;
-  State state;
-  size_t chain_bytes = 0;  // the largest chain's primary samples and two states
-};
 
 void evaluate(const bdpt::SubpathSampler& paths, const bdpt::StrategySelection& selection,
               int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch, State& out) {
@@ -60,6 +52,13 @@ void evaluate(const bdpt::SubpathSampler& paths, const bdpt::StrategySelection& 
                              });
 }
 
+// Adds a state's contributions, each divided by y and scaled by `weight`, to a histogram.
+void record(const State& s, float weight, std::vector<dvec3>& histogram) {
+  const float scale = weight / s.y;
+  for (const auto& [pixel, value] : s.contributions)
+    histogram[pixel] += dvec3(value.r * scale, value.g * scale, value.b * scale);
+}
+
 }  // namespace
 
 AlgorithmInfo MetropolisLightTransport::info() {
@@ -67,15 +66,16 @@ AlgorithmInfo MetropolisLightTransport::info() {
   info.name = "mlt";
   info.description =
       "Metropolis light transport in primary sample space (Kelemen et al. 2002) over the "
-      "bidirectional estimator; unbiased per pass, b re-estimated by each pass's bootstrap.";
+      "bidirectional estimator; independent chains kept for the whole run, b refined by "
+      "their large steps.";
   // What the bidirectional estimator models, and nothing else.
   info.supported = BidirectionalPathTracer::info().supported;
   info.settings = bdpt::subpath_settings();
   const std::vector<SettingSpec> chains = {
-      SettingSpec::integer("chains_per_pass", 16, 1, 65536,
-                           "independent Markov chains per pass, started from the pass's "
-                           "bootstrap in proportion to their luminance; the pass's one "
-                           "mutation per pixel is split between them"),
+      SettingSpec::integer("chains", 16, 2, 1024,
+                           "independent Markov chains, each with its own bootstrap and b, "
+                           "kept for the whole run; every pass's one mutation per pixel is "
+                           "split between them, and the film's variance is over them"),
       SettingSpec::real("large_step_probability", 0.3, 0.0, 1.0,
                         "probability that a mutation replaces every coordinate of the state "
                         "by a fresh uniform number (Kelemen et al. 2002)"),
@@ -100,128 +100,196 @@ void MetropolisLightTransport::prepare(const SceneView& view, const Settings& se
   selection_ = {};
   selection_.max_bounces = settings.integer("max_bounces");
   seed_ = seed;
-  chains_per_pass_ = static_cast<int>(settings.integer("chains_per_pass"));
+  chain_count_ = static_cast<int>(settings.integer("chains"));
   large_step_probability_ = static_cast<float>(settings.real("large_step_probability"));
   sigma_ = static_cast<float>(settings.real("sigma"));
   passes_done_ = 0;
-  totals_ = {};
+  chains_.clear();
   rays_ = {};
   peak_bytes_ = 0;
 }
 
-void MetropolisLightTransport::advance(Film& film, int passes) {
-  for (int pass = 0; pass < passes; ++pass)
-    run_pass(film, passes_done_ + static_cast<uint64_t>(pass));
-  passes_done_ += static_cast<uint64_t>(passes);
+double MetropolisLightTransport::Chain::b() const {
+  return y_count ? y_sum / static_cast<double>(y_count) : 0.0;
 }
 
-void MetropolisLightTransport::run_pass(Film& film, uint64_t pass) {
-  const bdpt::SubpathSampler& paths = *subpaths_;
-  const int width = film.width(), height = film.height();
+void MetropolisLightTransport::start_chains(int width, int height) {
   const uint64_t pixels = static_cast<uint64_t>(width) * static_cast<uint64_t>(height);
-  tbb::enumerable_thread_specific<Scratch> scratches;
-
-  // Bootstrap: y of N_pixels independent states, whose mean estimates b.
-  std::vector<double> cumulative(pixels);
-  tbb::parallel_for(tbb::blocked_range<uint64_t>(0, pixels, 64),
+  const size_t count = static_cast<size_t>(chain_count_);
+  const uint64_t per_chain =
+      std::max(kMinBootstrapPerChain, (pixels + count - 1) / static_cast<uint64_t>(count));
+  chains_.assign(count, Chain{});
+  // Every chain's bootstrap states, evaluated in parallel; state i of chain c is global
+  // index c · per_chain + i, so a chain started there reproduces it exactly.
+  std::vector<double> y(count * per_chain);
+  tbb::enumerable_thread_specific<bdpt::SampleScratch> scratches;
+  tbb::enumerable_thread_specific<State> states;
+  tbb::parallel_for(tbb::blocked_range<uint64_t>(0, y.size(), 64),
                     [&](const tbb::blocked_range<uint64_t>& range) {
                       FlushDenormalsGuard guard;
-                      Scratch& s = scratches.local();
+                      bdpt::SampleScratch& scratch = scratches.local();
+                      State& state = states.local();
                       for (uint64_t i = range.begin(); i != range.end(); ++i) {
-                        PrimarySamples u(kStreams, Sampler(seed_, i, pass, kStateStream),
-                                         Sampler(seed_, i, pass, kMutationStream), sigma_,
+                        PrimarySamples u(kStreams, Sampler(seed_, i, 0, kStateStream),
+                                         Sampler(seed_, i, 0, kMutationStream), sigma_,
                                          large_step_probability_);
-                        evaluate(paths, selection_, width, height, u, s.sample, s.state);
-                        cumulative[i] = static_cast<double>(s.state.y);
+                        evaluate(*subpaths_, selection_, width, height, u, scratch, state);
+                        y[i] = static_cast<double>(state.y);
                       }
                     });
-  for (uint64_t i = 1; i < pixels; ++i) cumulative[i] += cumulative[i - 1];
-  const double total = cumulative.back();
-  const double b = total / static_cast<double>(pixels);
-  totals_.bootstrap_samples += pixels;
-  totals_.b_sum += b;
-
-  const size_t chains = static_cast<size_t>(chains_per_pass_);
-  SplatPass splats(width, height, chains);
-  splats.begin();
-  std::vector<Counters> chain_counters(chains);
-  if (total > 0.0 && std::isfinite(total)) {
-    // The pass's N_pixels mutations, split between the chains; each contribution carries
-    // b · N_pixels / M = b (file comment).
-    tbb::parallel_for(
-        tbb::blocked_range<size_t>(0, chains, 1), [&](const tbb::blocked_range<size_t>& range) {
-          FlushDenormalsGuard guard;
-          Scratch& s = scratches.local();
-          State proposed;
-          for (size_t c = range.begin(); c != range.end(); ++c) {
-            Counters& counters = chain_counters[c];
-            Sampler chain(seed_, c, pass, kChainStream);
-            // A bootstrap state chosen in proportion to its y.
-            // 48 random bits, so every bootstrap state can be chosen.
-            const double u_pick = static_cast<double>(chain.next_1d()) +
-                                  static_cast<double>(chain.next_1d()) * 0x1p-24;
-            const double pick = u_pick * total;
-            const uint64_t start = static_cast<uint64_t>(
-                std::upper_bound(cumulative.begin(), cumulative.end(), pick) - cumulative.begin());
-            const uint64_t state_index = std::min(start, pixels - 1);
-            PrimarySamples u(kStreams, Sampler(seed_, state_index, pass, kStateStream),
-                             Sampler(seed_, c, pass, kMutationStream), sigma_,
-                             large_step_probability_);
-            State current;
-            evaluate(paths, selection_, width, height, u, s.sample, current);
-            const uint64_t mutations = pixels / chains + (c < pixels % chains ? 1 : 0);
-            const float scale = static_cast<float>(b);
-            for (uint64_t m = 0; m < mutations; ++m) {
-              u.start_iteration();
-              evaluate(paths, selection_, width, height, u, s.sample, proposed);
-              const float accept = current.y > 0.0f ? std::min(1.0f, proposed.y / current.y) : 1.0f;
-              // Expected-value splatting: both states, weighted by their chance to be next.
-              if (proposed.y > 0.0f)
-                for (const auto& [pixel, value] : proposed.contributions)
-                  splats.splat(c, static_cast<int>(pixel % static_cast<uint32_t>(width)),
-                               static_cast<int>(pixel / static_cast<uint32_t>(width)),
-                               value * (scale * accept / proposed.y));
-              if (current.y > 0.0f && accept < 1.0f)
-                for (const auto& [pixel, value] : current.contributions)
-                  splats.splat(c, static_cast<int>(pixel % static_cast<uint32_t>(width)),
-                               static_cast<int>(pixel / static_cast<uint32_t>(width)),
-                               value * (scale * (1.0f - accept) / current.y));
-              ++counters.mutations;
-              if (u.large_step()) ++counters.large_steps;
-              if (chain.next_1d() < accept) {
-                std::swap(current, proposed);
-                u.accept();
-                ++counters.accepted;
-                if (u.large_step()) ++counters.large_steps_accepted;
-              } else {
-                u.reject();
-              }
-            }
-            s.chain_bytes = std::max(s.chain_bytes, u.bytes() + current.bytes() + proposed.bytes());
-          }
-        });
-  } else {
-    ++totals_.passes_without_light;
+  for (size_t c = 0; c < count; ++c) {
+    Chain& chain = chains_[c];
+    double* group = y.data() + c * per_chain;
+    chain.acceptance = Sampler(seed_, c, 0, kChainStream);
+    chain.bootstrap_samples = per_chain;
+    chain.y_count = per_chain;
+    for (uint64_t i = 1; i < per_chain; ++i) group[i] += group[i - 1];
+    const double total = group[per_chain - 1];
+    chain.y_sum = total;
+    // The start state, chosen in proportion to y (48 random bits, so every state can be
+    // chosen); with no light in the bootstrap, its first state: the chain then accepts every
+    // proposal until one carries light (docs/algorithms.md, "mlt").
+    chain.found_light = total > 0.0;
+    uint64_t start = 0;
+    if (chain.found_light) {
+      const double u_pick = static_cast<double>(chain.acceptance.next_1d()) +
+                            static_cast<double>(chain.acceptance.next_1d()) * 0x1p-24;
+      start =
+          static_cast<uint64_t>(std::upper_bound(group, group + per_chain, u_pick * total) - group);
+      start = std::min(start, per_chain - 1);
+    }
+    chain.u.emplace(kStreams, Sampler(seed_, c * per_chain + start, 0, kStateStream),
+                    Sampler(seed_, c, 0, kMutationStream), sigma_, large_step_probability_);
+    chain.histogram.assign(pixels, dvec3(0.0));
   }
-  splats.finish(film);
-  for (const Counters& c : chain_counters) {
-    totals_.mutations += c.mutations;
-    totals_.accepted += c.accepted;
-    totals_.large_steps += c.large_steps;
-    totals_.large_steps_accepted += c.large_steps_accepted;
+  // The start states themselves, in parallel over the chains.
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1),
+                    [&](const tbb::blocked_range<size_t>& range) {
+                      FlushDenormalsGuard guard;
+                      bdpt::SampleScratch& scratch = scratches.local();
+                      for (size_t c = range.begin(); c != range.end(); ++c)
+                        evaluate(*subpaths_, selection_, width, height, *chains_[c].u, scratch,
+                                 chains_[c].current);
+                    });
+  size_t bytes = y.capacity() * sizeof(double);
+  for (bdpt::SampleScratch& s : scratches) {
+    rays_.add(s.counters);
+    bytes += s.bytes();
   }
-  size_t bytes = cumulative.capacity() * sizeof(double) + splats.bytes() +
-                 chain_counters.capacity() * sizeof(Counters);
-  for (Scratch& s : scratches) {
-    bytes += s.sample.bytes() + s.state.bytes() + s.chain_bytes;
-    rays_.add(s.sample.counters);
-    s.sample.counters = {};
-  }
+  for (const State& s : states) bytes += s.bytes();
   peak_bytes_ = std::max(peak_bytes_, bytes);
 }
 
+void MetropolisLightTransport::run_chain(Chain& chain, uint64_t mutations, int width, int height,
+                                         bdpt::SampleScratch& scratch) {
+  PrimarySamples& u = *chain.u;
+  Counters& counters = chain.counters;
+  for (uint64_t m = 0; m < mutations; ++m) {
+    u.start_iteration();
+    evaluate(*subpaths_, selection_, width, height, u, scratch, chain.proposed);
+    const float y_now = chain.current.y, y_new = chain.proposed.y;
+    const float accept = y_now > 0.0f ? std::min(1.0f, y_new / y_now) : 1.0f;
+    // Expected-value splatting: both states, weighted by their chance to be next.
+    if (y_new > 0.0f) record(chain.proposed, accept, chain.histogram);
+    if (y_now > 0.0f && accept < 1.0f) record(chain.current, 1.0f - accept, chain.histogram);
+    ++counters.mutations;
+    if (u.large_step()) {
+      // An independent uniform state: one more sample of y for b̂.
+      chain.y_sum += static_cast<double>(y_new);
+      ++chain.y_count;
+      ++counters.large_steps;
+    }
+    if (chain.acceptance.next_1d() < accept) {
+      std::swap(chain.current, chain.proposed);
+      u.accept();
+      ++counters.accepted;
+      if (u.large_step()) ++counters.large_steps_accepted;
+    } else {
+      u.reject();
+    }
+  }
+}
+
+void MetropolisLightTransport::advance(Film& film, int passes) {
+  const int width = film.width(), height = film.height();
+  if (chains_.empty()) start_chains(width, height);
+  const uint64_t pixels = static_cast<uint64_t>(width) * static_cast<uint64_t>(height);
+  const size_t count = chains_.size();
+  tbb::enumerable_thread_specific<bdpt::SampleScratch> scratches;
+  for (int pass = 0; pass < passes; ++pass) {
+    // The pass's N_pixels mutations, split between the chains.
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, count, 1),
+                      [&](const tbb::blocked_range<size_t>& range) {
+                        FlushDenormalsGuard guard;
+                        bdpt::SampleScratch& scratch = scratches.local();
+                        for (size_t c = range.begin(); c != range.end(); ++c)
+                          run_chain(chains_[c], pixels / count + (c < pixels % count ? 1 : 0),
+                                    width, height, scratch);
+                      });
+  }
+  passes_done_ += static_cast<uint64_t>(passes);
+  size_t bytes = 0;
+  for (bdpt::SampleScratch& s : scratches) {
+    rays_.add(s.counters);
+    bytes += s.bytes();
+  }
+  for (const Chain& c : chains_)
+    bytes += c.histogram.capacity() * sizeof(dvec3) + c.u->bytes() + c.current.bytes() +
+             c.proposed.bytes();
+  peak_bytes_ = std::max(peak_bytes_, bytes);
+  write_film(film);
+}
+
+void MetropolisLightTransport::write_film(Film& film) const {
+  const int width = film.width();
+  const double pixels = static_cast<double>(film.pixel_count());
+  // Chain c's estimate of pixel j is b̂_c · N_pixels / M_c · H_cj (file comment); the film
+  // holds them as the pixel's samples, summed in chain order.
+  std::vector<double> scale(chains_.size(), 0.0);
+  for (size_t c = 0; c < chains_.size(); ++c) {
+    const uint64_t m = chains_[c].counters.mutations;
+    scale[c] = m ? chains_[c].b() * pixels / static_cast<double>(m) : 0.0;
+  }
+  tbb::parallel_for(
+      tbb::blocked_range<int>(0, film.height()), [&](const tbb::blocked_range<int>& rows) {
+        for (int y = rows.begin(); y != rows.end(); ++y) {
+          for (int x = 0; x < width; ++x) {
+            const size_t j =
+                static_cast<size_t>(y) * static_cast<size_t>(width) + static_cast<size_t>(x);
+            PixelAccumulator out;
+            for (size_t c = 0; c < chains_.size(); ++c) {
+              if (!chains_[c].counters.mutations) continue;
+              const dvec3 estimate = scale[c] * chains_[c].histogram[j];
+              if (!std::isfinite(estimate.r + estimate.g + estimate.b)) {
+                ++out.nonfinite_samples;
+                continue;
+              }
+              for (int k = 0; k < 3; ++k) {
+                out.sum[k] += estimate[k];
+                out.sum_of_squares[k] += estimate[k] * estimate[k];
+              }
+              ++out.samples;
+            }
+            film.pixel(x, y) = out;
+          }
+        }
+      });
+}
+
 nlohmann::json MetropolisLightTransport::stats() const {
-  const Counters& c = totals_;
+  Counters c;
+  uint64_t bootstrap = 0, b_samples = 0, without_light = 0;
+  double b_sum = 0.0;
+  for (const Chain& chain : chains_) {
+    c.mutations += chain.counters.mutations;
+    c.accepted += chain.counters.accepted;
+    c.large_steps += chain.counters.large_steps;
+    c.large_steps_accepted += chain.counters.large_steps_accepted;
+    bootstrap += chain.bootstrap_samples;
+    b_samples += chain.y_count;
+    b_sum += chain.b();
+    without_light += chain.found_light ? 0 : 1;
+  }
   const bdpt::WalkCounters& r = rays_;
   auto ratio = [](uint64_t a, uint64_t b) {
     return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
@@ -234,10 +302,11 @@ nlohmann::json MetropolisLightTransport::stats() const {
       {"large_step_acceptance_rate", ratio(c.large_steps_accepted, c.large_steps)},
       {"small_step_acceptance_rate",
        ratio(c.accepted - c.large_steps_accepted, c.mutations - c.large_steps)},
-      {"bootstrap_samples", c.bootstrap_samples},
-      {"b_mean_over_passes", passes_done_ ? c.b_sum / static_cast<double>(passes_done_) : 0.0},
-      {"passes_without_light", c.passes_without_light},
-      {"chains_per_pass", chains_per_pass_},
+      {"bootstrap_samples", bootstrap},
+      {"b_estimate", chains_.empty() ? 0.0 : b_sum / static_cast<double>(chains_.size())},
+      {"b_samples", b_samples},
+      {"chains_without_light_at_start", without_light},
+      {"chains", chain_count_},
       {"rays_cast", r.camera_rays + r.light_rays + r.extension_rays + r.shadow_rays},
       {"camera_rays", r.camera_rays},
       {"light_rays", r.light_rays},

@@ -7,7 +7,7 @@
 // | max_bounces            | 64      | scattering events per path (the shared convention)  |
 // | russian_roulette       | true    | unbiased subpath termination, as in bdpt            |
 // | rr_start_bounce        | 3       | first scattering at which roulette may end a path   |
-// | chains_per_pass        | 16      | independent Markov chains per pass                  |
+// | chains                 | 16      | independent Markov chains, kept for the whole run   |
 // | large_step_probability | 0.3     | chance that a mutation draws a fresh state          |
 // | sigma                  | 0.01    | standard deviation of a small step per coordinate   |
 //
@@ -17,29 +17,33 @@
 // luminance y(u) is the target density up to its normalisation b = ∫ y(u) du. Mutations
 // (common/primary_samples.h) are symmetric, so a proposal u' is accepted with probability
 // a = min(1, y(u') / y(u)); both states are recorded with the expected-value weights
-// a / y(u') and (1 − a) / y(u) (Veach 1997, §11.5), and a pixel's estimate is
-//   I_j = (N_pixels / M) · b · Σ_mutations weight · F_j,
-// with M the pass's mutations.
+// a / y(u') and (1 − a) / y(u) (Veach 1997, §11.5), and chain c's estimate of pixel j is
+//   I_cj = b̂_c · (N_pixels / M_c) · Σ_mutations weight · F_j,
+// with M_c the chain's mutations so far.
 //
-// One pass (pass_unit: "mutation per pixel") is independent of every other: it estimates b
-// from a fresh bootstrap of N_pixels states (one bidirectional sample per pixel, by the
-// chains' own mapping), starts `chains_per_pass` chains at bootstrap states chosen in
-// proportion to y, scaled by that bootstrap's b — E[b̂ · h(u_J)] = ∫ y h du for any function
-// h of the chain, so there is no start-up bias and nothing is discarded (docs/algorithms.md,
-// "mlt") — and runs them for N_pixels mutations in all. The film gets each
-// pixel's pass estimate as one sample, so its per-pixel variance is the variance of a batch
-// mean over independent passes (each a batch of chains with their own b): honest, unlike the
-// variance of one chain's correlated states. Chains run in parallel and their splats are
-// added in chain order, so the image does not depend on the thread count.
+// The chains live for the whole run (docs/algorithms.md, "mlt"). On the first advance each
+// chain draws its own bootstrap of states, starts at one of them chosen in proportion to y,
+// and takes b̂_c from them; from then on every large step's proposal is one more independent
+// sample of y, so b̂_c = (Σ bootstrap y + Σ large-step y) / (their count) keeps improving
+// (Kelemen et al. 2002, §4). A pass (pass_unit: "mutation per pixel") makes N_pixels
+// mutations in all, split between the chains. Chains share nothing — seeds, bootstrap
+// states, b̂, histogram — so the film holds, per pixel, the chains' estimates I_cj as its
+// samples, and the film's variance of the mean is the variance of a batch mean over
+// independent chains: honest, unlike the variance of one chain's correlated states. Each
+// chain writes only its own histogram, and the film sums the chains in chain order, so the
+// image does not depend on the thread count or on how passes are split between advances.
 #pragma once
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 #include "algorithms/bdpt/bidirectional_sample.h"
 #include "common/algorithm.h"
 #include "common/camera.h"
 #include "common/lights.h"
+#include "common/primary_samples.h"
+#include "common/rng.h"
 
 namespace gibench {
 
@@ -51,14 +55,34 @@ class MetropolisLightTransport final : public Algorithm {
   void advance(Film& film, int passes) override;
   nlohmann::json stats() const override;
 
+  // What a state u maps to: its pixel contributions and their total luminance y(u).
+  struct State {
+    std::vector<std::pair<uint32_t, Color>> contributions;
+    float y = 0.0f;
+    size_t bytes() const { return contributions.capacity() * sizeof(contributions[0]); }
+  };
+
  private:
   struct Counters {
-    uint64_t bootstrap_samples = 0, mutations = 0, accepted = 0, large_steps = 0;
-    uint64_t large_steps_accepted = 0;
-    double b_sum = 0.0;  // over passes
-    uint64_t passes_without_light = 0;
+    uint64_t mutations = 0, accepted = 0, large_steps = 0, large_steps_accepted = 0;
   };
-  void run_pass(Film& film, uint64_t pass);
+  // One Markov chain and everything its estimate needs.
+  struct Chain {
+    std::optional<PrimarySamples> u;
+    Sampler acceptance{0, 0, 0};
+    State current, proposed;
+    std::vector<dvec3> histogram;  // Σ weight · F per pixel
+    double y_sum = 0.0;            // bootstrap and large-step samples of y, for b̂
+    uint64_t y_count = 0;
+    uint64_t bootstrap_samples = 0;
+    bool found_light = false;  // its bootstrap had a state with y > 0
+    Counters counters;
+    double b() const;  // b̂, the mean of the samples of y
+  };
+  void start_chains(int width, int height);
+  void run_chain(Chain& chain, uint64_t mutations, int width, int height,
+                 bdpt::SampleScratch& scratch);
+  void write_film(Film& film) const;
 
   const SceneView* view_ = nullptr;
   std::optional<Camera> camera_;
@@ -66,13 +90,13 @@ class MetropolisLightTransport final : public Algorithm {
   std::optional<bdpt::SubpathSampler> subpaths_;
   bdpt::StrategySelection selection_;
   uint64_t seed_ = 0;
-  int chains_per_pass_ = 16;
+  int chain_count_ = 16;
   float large_step_probability_ = 0.3f, sigma_ = 0.01f;
   uint64_t passes_done_ = 0;
-  Counters totals_;
+  std::vector<Chain> chains_;
   bdpt::WalkCounters rays_;
-  // The bootstrap's cumulative weights, the splat lists and the per-thread path buffers and
-  // primary-sample vectors, largest pass.
+  // The bootstrap's cumulative weights (while it lasts), the chains' histograms, primary
+  // samples and states, and the per-thread path buffers.
   size_t peak_bytes_ = 0;
 };
 

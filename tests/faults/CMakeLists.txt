@@ -169,8 +169,8 @@ gibench_add_fault(NAME bdpt_mis_weight SOURCE algorithms/bdpt/mis_weight.cpp
   REPLACEMENT "  return 1.0f / (1.0f + 0.9f * sum);"
   EXPECT bdpt-cornell-box:image_mean bdpt-caustic-point:image_mean)
 gibench_add_fault(NAME mlt_normalisation SOURCE algorithms/mlt/metropolis_light_transport.cpp
-  LINE "  const double b = total / static_cast<double>(pixels);"
-  REPLACEMENT "  const double b = 0.97 * total / static_cast<double>(pixels);"
+  LINE "  return y_count ? y_sum / static_cast<double>(y_count) : 0.0;"
+  REPLACEMENT "  return y_count ? 0.97 * y_sum / static_cast<double>(y_count) : 0.0;"
   EXPECT mlt-cornell-box:image_mean)
 gibench_add_fault(NAME radiosity_progressive_reflectance
   SOURCE algorithms/radiosity/progressive_solver.cpp
