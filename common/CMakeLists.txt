@@ -3,6 +3,8 @@
 add_library(gibench_common STATIC
   accel.cpp
   bsdf.cpp
+  ggx.cpp
+  microfacet_bsdf.cpp
   camera.cpp
   content_hash.cpp
   direct_light.cpp

@@ -1,5 +1,6 @@
 #include "common/bsdf.h"
 
+#include "common/microfacet_bsdf.h"
 #include "common/sampling.h"
 
 namespace gibench {
@@ -50,10 +51,46 @@ SidedNormals normals_towards(const SurfaceHit& hit, const vec3& wo) {
                : SidedNormals{-hit.geometric_normal, -hit.shading_normal};
 }
 
+// A glossy material seen from wo, in the local frame of the shading normal on wo's side
+// (common/microfacet_bsdf.h). The geometric normal decides reflection against transmission,
+// so a direction on the wrong geometric side of its lobe carries nothing.
+struct GlossyFrame {
+  Frame frame;
+  SidedNormals n;
+  vec3 wo_local;
+  float eta = 1.0f;  // rough dielectric: n_far / n_near for wo's side
+};
+GlossyFrame glossy_frame(const SurfaceHit& hit, const vec3& wo) {
+  const SidedNormals n = normals_towards(hit, wo);
+  const Frame frame(n.shading);
+  GlossyFrame g{frame, n, frame.to_local(wo)};
+  if (hit.material->kind == MaterialKind::RoughDielectric) {
+    const bool entering = glm::dot(wo, hit.geometric_normal) > 0.0f;
+    g.eta = entering ? hit.material->ior : 1.0f / hit.material->ior;
+  }
+  return g;
+}
+// wi on the geometric side its local hemisphere says: above both normals for reflection,
+// below both for transmission.
+bool consistent_sides(const GlossyFrame& g, const vec3& wi, const vec3& wi_local) {
+  const float geometric = glm::dot(wi, g.n.geometric);
+  return wi_local.z > 0.0f ? geometric > 0.0f : (wi_local.z < 0.0f && geometric < 0.0f);
+}
+
 }  // namespace
 
 Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
-  if (hit.material->kind != MaterialKind::Diffuse) return Color(0.0f);
+  const Material& material = *hit.material;
+  if (is_glossy(material)) {
+    const GlossyFrame g = glossy_frame(hit, wo);
+    const vec3 wi_local = g.frame.to_local(wi);
+    if (!consistent_sides(g, wi, wi_local)) return Color(0.0f);
+    if (material.kind == MaterialKind::RoughConductor)
+      return microfacet::conductor_evaluate(g.wo_local, wi_local, material.roughness,
+                                            material.albedo);
+    return microfacet::dielectric_evaluate(g.wo_local, wi_local, material.roughness, g.eta);
+  }
+  if (material.kind != MaterialKind::Diffuse) return Color(0.0f);
   const SidedNormals n = normals_towards(hit, wo);
   // Reflection only: wi must be on wo's side of the actual surface.
   if (glm::dot(wi, n.geometric) <= 0.0f || glm::dot(wi, n.shading) <= 0.0f) return Color(0.0f);
@@ -61,7 +98,16 @@ Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
 }
 
 float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
-  if (hit.material->kind != MaterialKind::Diffuse) return 0.0f;
+  const Material& material = *hit.material;
+  if (is_glossy(material)) {
+    const GlossyFrame g = glossy_frame(hit, wo);
+    const vec3 wi_local = g.frame.to_local(wi);
+    if (!consistent_sides(g, wi, wi_local)) return 0.0f;
+    if (material.kind == MaterialKind::RoughConductor)
+      return microfacet::conductor_pdf(g.wo_local, wi_local, material.roughness);
+    return microfacet::dielectric_pdf(g.wo_local, wi_local, material.roughness, g.eta);
+  }
+  if (material.kind != MaterialKind::Diffuse) return 0.0f;
   const SidedNormals n = normals_towards(hit, wo);
   const float cos_shading = glm::dot(wi, n.shading);
   // Zero, not negative, where wi is above the surface but below the shading hemisphere.
@@ -70,6 +116,25 @@ float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
 }
 
 namespace {
+
+bool sample_glossy(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
+                   TransportMode mode) {
+  const Material& material = *hit.material;
+  const GlossyFrame g = glossy_frame(hit, wo);
+  microfacet::LocalSample local;
+  const bool sampled =
+      material.kind == MaterialKind::RoughConductor
+          ? microfacet::conductor_sample(g.wo_local, material.roughness, material.albedo, u, local)
+          : microfacet::dielectric_sample(g.wo_local, material.roughness, g.eta, u_lobe, u, mode,
+                                          local);
+  if (!sampled) return false;
+  out.wi = g.frame.to_world(local.wi);
+  if (!consistent_sides(g, out.wi, local.wi)) return false;
+  out.weight = local.weight;
+  out.pdf = local.pdf;
+  out.specular = false;
+  return !is_black(out.weight);
+}
 
 bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
                  TransportMode mode) {
@@ -95,6 +160,9 @@ bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, Bs
       out.specular = true;
       return !is_black(out.weight);
     }
+    case MaterialKind::RoughConductor:
+    case MaterialKind::RoughDielectric:
+      return sample_glossy(hit, wo, u_lobe, u, out, mode);
     case MaterialKind::Dielectric: {
       // The geometric normal says which side is inside: entering when wo is on its front.
       const bool entering = glm::dot(wo, hit.geometric_normal) > 0.0f;

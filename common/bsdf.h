@@ -1,4 +1,4 @@
-// Scattering at a surface for the three material kinds of the scene format.
+// Scattering at a surface for the material kinds of the scene format.
 //
 // Conventions (as in pbrt-v4): `wo` points away from the surface towards where the light
 // goes (the viewer for camera paths), `wi` away from the surface towards where it comes from;
@@ -49,7 +49,8 @@ struct BsdfSample {
 };
 
 // Evaluates f(wo, wi) for non-specular materials (zero for mirrors and dielectrics, whose
-// BSDFs are Dirac deltas). Diffuse surfaces reflect on both sides.
+// BSDFs are Dirac deltas): the radiance BSDF, wo towards the viewer. Diffuse surfaces and
+// rough conductors reflect on both sides; rough dielectrics also transmit.
 Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 // Solid-angle density with which bsdf_sample picks wi (zero for specular materials).
 float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
@@ -59,8 +60,14 @@ float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 bool bsdf_sample(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
                  TransportMode mode = TransportMode::Radiance);
 
+// Specular: the BSDF is a Dirac delta, so no light sample or connection can meet it, only
+// the BSDF's own sample. Diffuse and glossy (rough) materials are not.
 inline bool is_specular(const Material& m) {
-  return m.kind != MaterialKind::Diffuse;
+  return m.kind == MaterialKind::Mirror || m.kind == MaterialKind::Dielectric;
+}
+// GGX microfacet materials (common/microfacet_bsdf.h): neither specular nor diffuse.
+inline bool is_glossy(const Material& m) {
+  return m.kind == MaterialKind::RoughConductor || m.kind == MaterialKind::RoughDielectric;
 }
 
 }  // namespace gibench

@@ -112,6 +112,9 @@ std::string scene_content_hash(const Scene& scene) {
     h.add(static_cast<uint64_t>(m.kind));
     h.add(m.albedo);
     h.add(static_cast<double>(m.ior));
+    // Only the rough kinds have a roughness: the other materials' hashes stay as they were.
+    if (m.kind == MaterialKind::RoughConductor || m.kind == MaterialKind::RoughDielectric)
+      h.add(static_cast<double>(m.roughness));
   }
   add_shapes(h, scene.shapes);
   h.add(static_cast<uint64_t>(scene.prototypes.size()));

@@ -10,6 +10,8 @@ std::string_view feature_name(Feature f) {
       return "mirror_material";
     case Feature::DielectricMaterial:
       return "dielectric_material";
+    case Feature::GlossyMaterial:
+      return "glossy_material";
     case Feature::AreaLight:
       return "area_light";
     case Feature::PointLight:

@@ -15,7 +15,8 @@ enum class Feature : uint32_t {
   DiffuseMaterial,
   MirrorMaterial,
   DielectricMaterial,
-  AreaLight,  // emissive shapes
+  GlossyMaterial,  // GGX microfacet materials: rough_conductor, rough_dielectric
+  AreaLight,       // emissive shapes
   PointLight,
   DirectionalLight,
   BackgroundLight,  // a non-black constant background that illuminates the scene

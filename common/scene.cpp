@@ -21,6 +21,12 @@ FeatureSet required_features(const Scene& scene) {
         features.add(Feature::DielectricMaterial);
         specular_placed = true;
         break;
+      // Not specular: a light sample reaches a glossy surface, so with a point light it forms
+      // no caustic that camera paths miss (no DeltaLightCaustics).
+      case MaterialKind::RoughConductor:
+      case MaterialKind::RoughDielectric:
+        features.add(Feature::GlossyMaterial);
+        break;
     }
     if (shape.is_emissive()) features.add(Feature::AreaLight);
     switch (shape.kind) {

@@ -24,13 +24,19 @@ struct CameraDesc {
   int width = 64, height = 64;  // N_x, N_y
 };
 
-enum class MaterialKind { Diffuse, Mirror, Dielectric };
+// Mirror and Dielectric scatter by Dirac deltas (specular); RoughConductor and
+// RoughDielectric are their GGX microfacet counterparts (glossy: non-specular, not diffuse;
+// common/microfacet_bsdf.h).
+enum class MaterialKind { Diffuse, Mirror, Dielectric, RoughConductor, RoughDielectric };
 
 struct Material {
   std::string name;
   MaterialKind kind = MaterialKind::Diffuse;
-  Color albedo{0.5f};  // diffuse: Lambert reflectance; mirror: specular reflectance
-  float ior = 1.5f;    // dielectric: index of refraction inside / outside
+  // diffuse: Lambert reflectance; mirror: specular reflectance; rough conductor: the RGB
+  // reflectance F0 at normal incidence of Schlick's Fresnel term.
+  Color albedo{0.5f};
+  float ior = 1.5f;        // dielectrics: index of refraction inside / outside
+  float roughness = 0.0f;  // rough materials: the GGX width α (not perceptual roughness)
 };
 
 struct TriangleMesh {

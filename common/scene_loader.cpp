@@ -23,6 +23,10 @@ namespace {
 namespace fs = std::filesystem;
 
 const Range kUnitInterval = Range::closed(0.0, 1.0);
+// The GGX width α of the rough materials (docs/scene-format.md). Below 1e-3 the lobe is a
+// spike that float D(h) = 1/(πα²) at the pole (3e5 here) and the sampler resolve badly: use a
+// mirror or dielectric instead. Above 1 the single-scattering energy loss dominates.
+const Range kRoughness = Range::closed(1e-3, 1.0);
 const Range kNonNegative = Range::at_least(0.0);
 
 // Below this |w × up| (the sine of the angle between them) the camera basis u = w × v is
@@ -42,7 +46,9 @@ const std::vector<std::pair<std::string, ShapeType>> kShapeTypes = {
 const std::vector<std::pair<std::string, MaterialKind>> kMaterialTypes = {
     {"diffuse", MaterialKind::Diffuse},
     {"mirror", MaterialKind::Mirror},
-    {"dielectric", MaterialKind::Dielectric}};
+    {"dielectric", MaterialKind::Dielectric},
+    {"rough_conductor", MaterialKind::RoughConductor},
+    {"rough_dielectric", MaterialKind::RoughDielectric}};
 
 enum class LightType { Point, Directional };
 const std::vector<std::pair<std::string, LightType>> kLightTypes = {
@@ -199,6 +205,15 @@ class SceneReader {
         case MaterialKind::Dielectric:
           mat.ior = m.get_float("ior", Range::left_open(0.0, 10.0));
           mat.albedo = vec3(1.0f);  // clear glass; there is no tint in the format
+          break;
+        case MaterialKind::RoughConductor:
+          mat.albedo = m.get_vec3("reflectance", kUnitInterval);
+          mat.roughness = m.get_float("roughness", kRoughness);
+          break;
+        case MaterialKind::RoughDielectric:
+          mat.ior = m.get_float("ior", Range::left_open(0.0, 10.0));
+          mat.roughness = m.get_float("roughness", kRoughness);
+          mat.albedo = vec3(1.0f);
           break;
       }
       m.finish();

@@ -7,6 +7,7 @@
 #include <tbb/global_control.h>
 
 #include <cmath>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <string>
@@ -150,6 +151,64 @@ TEST(Bdpt, AgreesWithThePathTracerPixelByPixel) {
     const dvec3 dim = image_mean(render(scene, "bdpt", 256, 2));
     EXPECT_GT(std::fabs(dim.g / want.g - 1.0), 0.01) << "a 3% power error went unnoticed";
   }
+}
+
+// A small glossy scene (docs/algorithms.md, "Material model"): a diffuse floor, a rough
+// conductor plate behind it, a rough dielectric sphere on the floor and a spherical light, so
+// that camera paths and light subpaths meet glossy vertices in reflection and transmission.
+Scene glossy_scene(float plate_roughness) {
+  Scene scene;
+  const uint32_t floor = add_material(scene, MaterialKind::Diffuse, Color(0.6f));
+  const uint32_t plate = add_material(scene, MaterialKind::RoughConductor, Color(0.9f, 0.7f, 0.5f));
+  scene.materials[plate].roughness = plate_roughness;
+  const uint32_t glass = add_material(scene, MaterialKind::RoughDielectric, Color(1.0f), 1.5f);
+  scene.materials[glass].roughness = 0.3f;
+  const uint32_t lamp = add_material(scene, MaterialKind::Diffuse, Color(0.0f));
+  scene.shapes.push_back(
+      testing::make_quad(vec3(-2, 0, 2), vec3(2, 0, 2), vec3(2, 0, -2), vec3(-2, 0, -2), floor));
+  scene.shapes.push_back(testing::make_quad(vec3(-2, 0, -1.2f), vec3(2, 0, -1.2f),
+                                            vec3(2, 2, -1.8f), vec3(-2, 2, -1.8f), plate));
+  scene.shapes.push_back(make_sphere(vec3(0.4f, 0.45f, 0.2f), 0.45f, glass));
+  Shape light = make_sphere(vec3(-0.7f, 1.6f, 0.9f), 0.25f, lamp);
+  light.emission = Color(12.0f);
+  scene.shapes.push_back(light);
+  scene.camera = make_camera(vec3(0, 1.1f, 4), vec3(0, -0.45f, -4), 45, 24, 24);
+  return scene;
+}
+
+TEST(Bdpt, AgreesWithThePathTracerOnGlossySurfaces) {
+  // Pixel by pixel, bdpt against a path-traced film of 8× its samples (its variance added to
+  // the test's), family-wise α = 0.01 over the 1728 pixel × channel tests. Mutations: MIS
+  // weights of 1 (mis = false) and the plate's α 0.2 rendered as 0.12 must both fail. By hand
+  // (docs/testing.md, "Glossy materials"): the reverse pdf of a light-subpath vertex taken as
+  // its forward pdf (pdf_reverse = scattered.pdf in subpath_sampler.cpp, wrong for a glossy
+  // BSDF) failed this test.
+  const Scene scene = glossy_scene(0.2f);
+  const Film path = render(scene, "path", 4096, 11);
+  const auto against_path = [&](const Film& film) {
+    return film_z_test(
+        film,
+        [&](int x, int y, dvec3& value, dvec3& variance) {
+          value = path.mean(x, y);
+          variance = path.variance_of_mean(x, y);
+        },
+        0.01, 1e-6);
+  };
+  const Film bdpt = render(scene, "bdpt", 512, 12);
+  ASSERT_EQ(bdpt.total_nonfinite_samples(), 0u);
+  const FilmZTest z = against_path(bdpt);
+  EXPECT_GT(z.pass_fraction(), 0.995) << "worst |z| " << z.worst_z;
+  const dvec3 want = image_mean(path), got = image_mean(bdpt);
+  for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.01) << c;
+  std::cout << "glossy scene: bdpt/path image mean " << got.g / want.g << ", pixel tests passed "
+            << z.pass_fraction() << ", worst |z| " << z.worst_z << "\n";
+
+  const FilmZTest unweighted = against_path(render(scene, "bdpt", 512, 12, {{"mis", "false"}}));
+  EXPECT_LT(unweighted.pass_fraction(), 0.95) << "MIS weights of 1 went unnoticed";
+  const FilmZTest smoother = against_path(render(glossy_scene(0.12f), "bdpt", 512, 12));
+  EXPECT_LT(smoother.pass_fraction(), 0.98) << "a wrong roughness went unnoticed";
+  std::cout << "mutations: pixel tests passed with mis = false " << unweighted.pass_fraction()
+            << ", with alpha 0.12 " << smoother.pass_fraction() << "\n";
 }
 
 TEST(Bdpt, SameImageForOneAndTwoThreadsAndSplitAdvances) {

@@ -105,7 +105,7 @@ TEST(ShippedScenes, CausticPointNeedsALightSideReference) {
 TEST(ShippedScenes, AllLoadWithoutWarnings) {
   for (const char* name :
        {"cornell-box.json", "cornell-spheres.json", "furnace.json", "torus-instances.json",
-        "caustic-point.json", "door-ajar.json", "glass-table.json"}) {
+        "caustic-point.json", "door-ajar.json", "glass-table.json", "glossy-plates.json"}) {
     SCOPED_TRACE(name);
     Scene scene;
     ASSERT_NO_THROW(scene = load_scene(kScenes / name));
@@ -507,6 +507,77 @@ TEST(SceneKeys, Materials) {
   j["materials"]["g"]["ior"] = 1.5;
   j["materials"]["g"]["albedo"] = {1, 1, 1};  // dielectrics have no albedo
   EXPECT_EQ(error_of(j).where(), "materials.g.albedo");
+}
+
+TEST(SceneKeys, RoughMaterials) {
+  json j = base_scene();
+  j["materials"]["metal"] = {
+      {"type", "rough_conductor"}, {"reflectance", {0.9, 0.6, 0.3}}, {"roughness", 0.2}};
+  j["materials"]["frost"] = {{"type", "rough_dielectric"}, {"ior", 1.33}, {"roughness", 0.05}};
+  const Scene scene = parse(j);
+  int found = 0;
+  for (const Material& m : scene.materials) {
+    if (m.name == "metal") {
+      EXPECT_EQ(m.kind, MaterialKind::RoughConductor);
+      EXPECT_EQ(m.albedo, Color(0.9f, 0.6f, 0.3f));
+      EXPECT_FLOAT_EQ(m.roughness, 0.2f);
+      ++found;
+    }
+    if (m.name == "frost") {
+      EXPECT_EQ(m.kind, MaterialKind::RoughDielectric);
+      EXPECT_FLOAT_EQ(m.ior, 1.33f);
+      EXPECT_FLOAT_EQ(m.roughness, 0.05f);
+      EXPECT_EQ(m.albedo, Color(1.0f));
+      ++found;
+    }
+  }
+  EXPECT_EQ(found, 2);
+  for (double bad : {0.0, 0.0005, 1.5, -0.1}) {
+    j["materials"]["metal"]["roughness"] = bad;
+    const InputError e = error_of(j);
+    EXPECT_EQ(e.where(), "materials.metal.roughness");
+    EXPECT_CONTAINS(e.detail(), "in [0.001, 1]");
+  }
+  j["materials"]["metal"]["roughness"] = 0.2;
+  j["materials"]["metal"].erase("roughness");
+  EXPECT_EQ(error_of(j).where(), "materials.metal");
+  EXPECT_CONTAINS(error_of(j).detail(), "roughness");
+  j["materials"]["metal"]["roughness"] = 0.2;
+  j["materials"]["metal"]["reflectance"] = {1.2, 0.5, 0.5};
+  EXPECT_EQ(error_of(j).where(), "materials.metal.reflectance[0]");
+  j["materials"]["metal"]["reflectance"] = {0.9, 0.6, 0.3};
+  j["materials"]["frost"]["ior"] = 0.0;
+  EXPECT_EQ(error_of(j).where(), "materials.frost.ior");
+  j["materials"]["frost"]["ior"] = 1.33;
+  j["materials"]["frost"]["reflectance"] = {1, 1, 1};  // a dielectric has no colour
+  EXPECT_EQ(error_of(j).where(), "materials.frost.reflectance");
+  j["materials"]["frost"].erase("reflectance");
+  j["materials"]["frost"]["type"] = "rough_dielectrc";
+  EXPECT_CONTAINS(error_of(j).detail(), "rough_dielectric");
+}
+
+TEST(SceneKeys, RoughMaterialsRequireGlossyFeature) {
+  json j = base_scene();
+  j["materials"]["metal"] = {
+      {"type", "rough_conductor"}, {"reflectance", {0.9, 0.6, 0.3}}, {"roughness", 0.2}};
+  EXPECT_FALSE(required_features(parse(j)).has(Feature::GlossyMaterial));  // defined, not placed
+  j["shapes"][0]["material"] = "metal";
+  EXPECT_TRUE(required_features(parse(j)).has(Feature::GlossyMaterial));
+  EXPECT_FALSE(required_features(parse(j)).has(Feature::DeltaLightCaustics));
+}
+
+TEST(ShippedScenes, GlossyPlates) {
+  const Scene scene = load_scene(kScenes / "glossy-plates.json");
+  const FeatureSet expected{Feature::DiffuseMaterial, Feature::GlossyMaterial, Feature::AreaLight,
+                            Feature::TriangleMesh, Feature::AnalyticSphere};
+  EXPECT_EQ(required_features(scene), expected) << join_feature_names(required_features(scene));
+  int lights = 0, plates = 0;
+  for (const Shape& s : scene.shapes) {
+    if (s.is_emissive() && s.kind == ShapeKind::Sphere) ++lights;
+    if (scene.materials[s.material].kind == MaterialKind::RoughConductor) ++plates;
+  }
+  EXPECT_EQ(lights, 4);
+  EXPECT_EQ(plates, 4);
 }
 
 TEST(SceneKeys, NameDefaultsToFileStem) {

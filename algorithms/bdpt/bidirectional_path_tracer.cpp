@@ -18,11 +18,10 @@ AlgorithmInfo BidirectionalPathTracer::info() {
   info.description =
       "Bidirectional path tracing: camera and light subpaths joined by every strategy, "
       "combined by MIS (power heuristic); unbiased, renders caustics from point lights.";
-  info.supported = {
-      Feature::DiffuseMaterial, Feature::MirrorMaterial,    Feature::DielectricMaterial,
-      Feature::AreaLight,       Feature::PointLight,        Feature::TriangleMesh,
-      Feature::AnalyticSphere,  Feature::AnalyticTorus,     Feature::Instancing,
-      Feature::ShadingNormals,  Feature::DeltaLightCaustics};
+  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
+                    Feature::GlossyMaterial,  Feature::AreaLight,      Feature::PointLight,
+                    Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,
+                    Feature::Instancing,      Feature::ShadingNormals, Feature::DeltaLightCaustics};
   info.settings = bdpt::subpath_settings();
   const std::vector<SettingSpec> debugging = {
       SettingSpec::integer("strategy_s", -1, -1, 1000000,

@@ -12,10 +12,12 @@ AlgorithmInfo PathTracer::info() {
   info.description =
       "Unidirectional path tracing with next-event estimation and MIS (power heuristic); "
       "unbiased, the default reference.";
-  info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
-                    Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
-                    Feature::BackgroundLight, Feature::TriangleMesh,   Feature::AnalyticSphere,
-                    Feature::AnalyticTorus,   Feature::Instancing,     Feature::ShadingNormals};
+  info.supported = {
+      Feature::DiffuseMaterial,  Feature::MirrorMaterial,  Feature::DielectricMaterial,
+      Feature::GlossyMaterial,   Feature::AreaLight,       Feature::PointLight,
+      Feature::DirectionalLight, Feature::BackgroundLight, Feature::TriangleMesh,
+      Feature::AnalyticSphere,   Feature::AnalyticTorus,   Feature::Instancing,
+      Feature::ShadingNormals};
   info.settings = {
       max_bounces_setting("path", "Russian roulette alone ends paths"),
       SettingSpec::boolean("russian_roulette", true,

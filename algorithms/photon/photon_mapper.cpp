@@ -22,6 +22,9 @@ AlgorithmInfo PhotonMapper::info() {
   info.description =
       "Classic two-pass photon mapping (Jensen): global and caustic maps, direct light by "
       "next-event estimation, final gathering; biased (density estimation).";
+  // Not glossy_material: photons would be stored and gathered at glossy hits like at diffuse
+  // ones, a density estimate that blurs a narrow lobe and that no test here covers, so the
+  // algorithm refuses such scenes (docs/algorithms.md, "Material model").
   info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
                     Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
                     Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,

@@ -23,6 +23,9 @@ AlgorithmInfo StochasticProgressivePhotonMapper::info() {
   info.description =
       "Stochastic progressive photon mapping (Hachisuka & Jensen 2009): per-pixel shrinking "
       "radii; consistent, the reference for caustics from point lights.";
+  // Not glossy_material: photons would be stored and gathered at glossy hits like at diffuse
+  // ones, a density estimate that blurs a narrow lobe and that no test here covers, so the
+  // algorithm refuses such scenes (docs/algorithms.md, "Material model").
   info.supported = {Feature::DiffuseMaterial, Feature::MirrorMaterial, Feature::DielectricMaterial,
                     Feature::AreaLight,       Feature::PointLight,     Feature::DirectionalLight,
                     Feature::TriangleMesh,    Feature::AnalyticSphere, Feature::AnalyticTorus,

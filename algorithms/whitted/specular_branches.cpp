@@ -9,7 +9,9 @@ namespace gibench::whitted {
 SpecularBranches specular_branches(const SurfaceHit& hit, const vec3& towards_viewer) {
   SpecularBranches out;
   const Material& material = *hit.material;
-  if (material.kind == MaterialKind::Diffuse) return out;
+  // Diffuse surfaces branch into no specular rays; neither do glossy ones, which Whitted ray
+  // tracing does not model (it refuses scenes with glossy_material, docs/algorithms.md).
+  if (!is_specular(material)) return out;
 
   // Both normals flipped to the viewer's side: reflection stays on it, refraction crosses.
   const bool viewer_in_front = glm::dot(towards_viewer, hit.geometric_normal) >= 0.0f;
