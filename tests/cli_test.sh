@@ -126,6 +126,18 @@ expect_input_error "not applicable" "lacks delta_light_caustics" \
   render --scene "$work/caustic.json" --algorithm path --spp 1 --output "$work/bad/x.exr"
 run render --scene "$work/caustic.json" --algorithm all --spp 1 --output "$work/bad/x.exr"
 check "all on unmodelable scene: not applicable listed" stdout_has "path: not applicable"
+# Glossy (GGX) materials: path, bdpt and mlt render them; the photon methods, Whitted and
+# radiosity refuse them by name.
+for algorithm in path bdpt mlt; do
+  run render --scene "$scenes/glossy-plates.json" --algorithm "$algorithm" --spp 2 \
+    --resolution 16x12 --output "$work/glossy/$algorithm.exr"
+  check "$algorithm renders glossy-plates" [ "$status" -eq 0 ]
+done
+for algorithm in sppm photon whitted radiosity; do
+  expect_input_error "$algorithm refuses glossy" "lacks glossy_material" \
+    render --scene "$scenes/glossy-plates.json" --algorithm "$algorithm" --spp 1 \
+    --output "$work/bad/x.exr"
+done
 
 # Unknown option: CLI11 usage error, exit 2.
 run render --scene "$scenes/furnace.json" --algorithm path --spp 1 --output "$work/x.exr" --bogus

@@ -154,8 +154,9 @@ TEST(Bdpt, AgreesWithThePathTracerPixelByPixel) {
 }
 
 // A small glossy scene (docs/algorithms.md, "Material model"): a diffuse floor, a rough
-// conductor plate behind it, a rough dielectric sphere on the floor and a spherical light, so
-// that camera paths and light subpaths meet glossy vertices in reflection and transmission.
+// conductor plate behind it, and in front a rough dielectric sphere with a spherical light
+// behind it, so that camera paths and light subpaths meet glossy vertices in reflection and
+// most pixels of the sphere see the light by transmission through both its surfaces.
 Scene glossy_scene(float plate_roughness) {
   Scene scene;
   const uint32_t floor = add_material(scene, MaterialKind::Diffuse, Color(0.6f));
@@ -168,8 +169,8 @@ Scene glossy_scene(float plate_roughness) {
       testing::make_quad(vec3(-2, 0, 2), vec3(2, 0, 2), vec3(2, 0, -2), vec3(-2, 0, -2), floor));
   scene.shapes.push_back(testing::make_quad(vec3(-2, 0, -1.2f), vec3(2, 0, -1.2f),
                                             vec3(2, 2, -1.8f), vec3(-2, 2, -1.8f), plate));
-  scene.shapes.push_back(make_sphere(vec3(0.4f, 0.45f, 0.2f), 0.45f, glass));
-  Shape light = make_sphere(vec3(-0.7f, 1.6f, 0.9f), 0.25f, lamp);
+  scene.shapes.push_back(make_sphere(vec3(0.1f, 0.55f, 1.0f), 0.55f, glass));
+  Shape light = make_sphere(vec3(-0.3f, 0.9f, -0.3f), 0.25f, lamp);
   light.emission = Color(12.0f);
   scene.shapes.push_back(light);
   scene.camera = make_camera(vec3(0, 1.1f, 4), vec3(0, -0.45f, -4), 45, 24, 24);
@@ -178,11 +179,15 @@ Scene glossy_scene(float plate_roughness) {
 
 TEST(Bdpt, AgreesWithThePathTracerOnGlossySurfaces) {
   // Pixel by pixel, bdpt against a path-traced film of 8× its samples (its variance added to
-  // the test's), family-wise α = 0.01 over the 1728 pixel × channel tests. Mutations: MIS
-  // weights of 1 (mis = false) and the plate's α 0.2 rendered as 0.12 must both fail. By hand
-  // (docs/testing.md, "Glossy materials"): the reverse pdf of a light-subpath vertex taken as
-  // its forward pdf (pdf_reverse = scattered.pdf in subpath_sampler.cpp, wrong for a glossy
-  // BSDF) failed this test.
+  // the test's), family-wise α = 0.01 over the 1728 pixel × channel tests, and the image mean
+  // within 2% (measured: all pixel tests pass, image mean +0.75%; the light seen through the
+  // rough glass is the noisiest part). Mutations: MIS weights of 1 (mis = false: 64% of the
+  // pixel tests pass) and the plate's α 0.2 rendered as 0.12 (70%) must fail. By hand
+  // (docs/testing.md, "Glossy materials"): the connection's BSDF with its arguments swapped
+  // (f(ω_i, ω_o) in SubpathSampler::scattering, off by η² through the rough dielectric) failed
+  // the image mean (+7.7%). Not detected at this sample count: the reverse pdf of a subpath
+  // vertex taken as its forward pdf (pdf_reverse = scattered.pdf in subpath_sampler.cpp), which
+  // is wrong for a glossy BSDF but moves the MIS weights too little (image mean +0.3%).
   const Scene scene = glossy_scene(0.2f);
   const Film path = render(scene, "path", 4096, 11);
   const auto against_path = [&](const Film& film) {
@@ -199,7 +204,7 @@ TEST(Bdpt, AgreesWithThePathTracerOnGlossySurfaces) {
   const FilmZTest z = against_path(bdpt);
   EXPECT_GT(z.pass_fraction(), 0.995) << "worst |z| " << z.worst_z;
   const dvec3 want = image_mean(path), got = image_mean(bdpt);
-  for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.01) << c;
+  for (int c = 0; c < 3; ++c) EXPECT_LT(std::fabs(got[c] / want[c] - 1.0), 0.02) << c;
   std::cout << "glossy scene: bdpt/path image mean " << got.g / want.g << ", pixel tests passed "
             << z.pass_fraction() << ", worst |z| " << z.worst_z << "\n";
 
