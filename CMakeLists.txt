@@ -44,6 +44,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(glm REQUIRED)
 find_package(fmt REQUIRED)
 find_package(tinyobjloader REQUIRED)
+find_package(pugixml REQUIRED)  # Mitsuba 3 XML scenes (libpugixml-dev)
 find_package(CLI11 REQUIRED)
 find_package(ZLIB REQUIRED)  # the report's packed images (reports/half_float.h)
 # OpenImageIO's CMake config is broken on Debian 12: its imported target lists

@@ -6,12 +6,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include <algorithm>
+#include <cctype>
 #include <cfloat>
 #include <cmath>
 
 #include "common/counted.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
+#include "common/mitsuba_xml_loader.h"
 #include "common/nearest_name.h"
 #include "common/obj_mesh.h"
 #include "common/render_frame.h"
@@ -43,6 +45,21 @@ const std::vector<std::pair<std::string, MaterialKind>> kMaterialTypes = {
     {"diffuse", MaterialKind::Diffuse},
     {"mirror", MaterialKind::Mirror},
     {"dielectric", MaterialKind::Dielectric}};
+
+// Scene and mesh formats people try to pass as scenes, refused by name (load_scene).
+const std::pair<const char*, const char*> kUnsupportedSceneFormats[] = {
+    {".pbrt", "pbrt"},     {".obj", "bare Wavefront OBJ"},
+    {".ply", "bare PLY"},  {".gltf", "glTF"},
+    {".glb", "glTF"},      {".fbx", "FBX"},
+    {".usd", "USD"},       {".usda", "USD"},
+    {".usdc", "USD"},      {".blend", "Blender"},
+    {".dae", "COLLADA"},   {".x3d", "X3D"},
+    {".lxs", "LuxRender"}, {".stl", "bare STL"}};
+
+std::string lowercase(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 enum class LightType { Point, Directional };
 const std::vector<std::pair<std::string, LightType>> kLightTypes = {
@@ -587,11 +604,24 @@ class SceneReader {
 }  // namespace
 
 Scene load_scene(const std::filesystem::path& file) {
+  const std::string extension = lowercase(file.extension().string());
+  if (extension == ".xml") return load_mitsuba_xml_scene(file);
+  for (const auto& [other, name] : kUnsupportedSceneFormats)
+    if (extension == other)
+      throw InputError(file.string(), "",
+                       std::string("cannot load ") + name +
+                           " scenes; supported: gibench's JSON format (.json, "
+                           "docs/scene-format.md) and a Mitsuba 3 XML subset (.xml); a mesh "
+                           "file goes inside a scene (a JSON \"mesh\" shape, or a Mitsuba "
+                           "\"obj\"/\"ply\" shape)");
   return parse_scene(read_text_file(file), file);
 }
 
 Scene parse_scene(std::string_view json_text, const std::filesystem::path& file) {
-  const nlohmann::json root = parse_json_text(json_text, file.string());
+  return build_scene(parse_json_text(json_text, file.string()), file);
+}
+
+Scene build_scene(const nlohmann::json& root, const std::filesystem::path& file) {
   Scene scene = SceneReader(file).read(root);
   check_scene_extent(scene, file.string());
   return scene;

@@ -12,6 +12,7 @@ packages=(
   libopenimageio-dev libopenexr-dev zlib1g-dev
   libglm-dev nlohmann-json3-dev
   libtinyobjloader-dev libcli11-dev libfmt-dev libxxhash-dev libpcg-cpp-dev libnanoflann-dev
+  libpugixml-dev  # Mitsuba 3 XML scenes (common/mitsuba_xml_document.h)
   libgtest-dev libbenchmark-dev
   clang-format
   python3

@@ -46,6 +46,10 @@ mkfifo "$fixtures/fifo.json"
 head -c 200 "$scenes/furnace.json" >"$fixtures/truncated.json"
 printf '{"format": 1, "camera": {"position": [0, 0, 0],}}' >"$fixtures/malformed.json"
 printf '' >"$fixtures/empty.json"
+head -c 900 "$scenes/mitsuba/cornell-box.xml" >"$fixtures/truncated.xml"
+printf '<scene version="3.0.0">\n  <shape type="cylinder"/>\n</scene>\n' >"$fixtures/cylinder.xml"
+printf 'Shape "sphere"\n' >"$fixtures/scene.pbrt"
+cp "$scenes/meshes/torus.obj" "$fixtures/bare.obj"
 printf 'not an exr file at all' >"$fixtures/garbage.exr"
 head -c 300 "$source_dir/tests/fuzz/corpus/scene_loader/furnace.json" >/dev/null
 touch "$fixtures/a-file"
@@ -69,6 +73,13 @@ expect_2 "render dangling symlink" "dangling.json" "${render[@]}" --scene "$fixt
 expect_2 "render FIFO scene" "fifo.json" "${render[@]}" --scene "$fixtures/fifo.json"
 expect_2 "render truncated JSON" "truncated.json" "${render[@]}" --scene "$fixtures/truncated.json"
 expect_2 "render malformed JSON" "1:48" "${render[@]}" --scene "$fixtures/malformed.json"
+# Mitsuba XML scenes (docs/scene-format.md, "Mitsuba 3 XML scenes") and formats refused by name.
+expect_2 "render truncated XML" "truncated.xml: " "${render[@]}" --scene "$fixtures/truncated.xml"
+expect_2 "render unsupported XML shape" "cylinder.xml: 2:3: <shape type=\"cylinder\">: unsupported shape type" \
+  "${render[@]}" --scene "$fixtures/cylinder.xml"
+expect_2 "render a pbrt scene" "cannot load pbrt scenes; supported: gibench's JSON format (.json" \
+  "${render[@]}" --scene "$fixtures/scene.pbrt"
+expect_2 "render a bare OBJ" "cannot load bare Wavefront OBJ scenes" "${render[@]}" --scene "$fixtures/bare.obj"
 expect_2 "render empty file" "empty.json" "${render[@]}" --scene "$fixtures/empty.json"
 # render: absurd values
 expect_2 "render negative spp" "--spp" render --scene "$f" --algorithm path --spp -1 --output "$work/out/r.exr"
