@@ -277,7 +277,9 @@ TriangleMesh parse_ply_mesh(std::string_view bytes, const std::string& file) {
                          "the face element needs a list property vertex_indices");
       has_faces = true;
     }
-    for (uint64_t i = 0; i < element.count; ++i) {
+    // An element without properties holds no data, however large its count.
+    const uint64_t instances = element.properties.empty() ? 0 : element.count;
+    for (uint64_t i = 0; i < instances; ++i) {
       dvec3 p(0.0), n(0.0);
       for (size_t k = 0; k < element.properties.size(); ++k) {
         const PlyProperty& prop = element.properties[k];

@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer targets (clang-14 + libFuzzer + ASan/UBSan, CMakePresets.json "fuzz"),
 # one per input reader: scene_loader (scene files), obj_mesh (OBJ meshes), matrix_config
-# (matrix configurations) and results (results.json as `gibench report` reads it), and runs
+# (matrix configurations), results (results.json as `gibench report` reads it), ply_mesh
+# (PLY meshes) and mitsuba_xml (Mitsuba 3 XML scenes), and runs
 # them one after another, each over its committed corpus tests/fuzz/corpus/<target>/ with the
 # dictionary tests/fuzz/dictionaries/<target>.dict (docs/testing.md, "Fuzzing").
 #
 #   scripts/fuzz.sh [SECONDS]                the smoke run of the test command: SECONDS
 #                                            (default 30) split evenly between the targets
 #   scripts/fuzz.sh --long [SECONDS_EACH]    each target for SECONDS_EACH (default 3600: an
-#                                            hour each, four hours in all)
+#                                            hour each, six hours in all)
 #   scripts/fuzz.sh --target NAME ...        only that target (repeatable), with either mode
 #
 # New inputs go to a scratch folder, not into the repository (the smoke run deletes them; a
@@ -20,7 +21,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(scene_loader obj_mesh matrix_config results)
+all_targets=(scene_loader obj_mesh matrix_config results ply_mesh mitsuba_xml)
 long=0
 seconds=""
 targets=()

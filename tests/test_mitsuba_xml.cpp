@@ -277,6 +277,21 @@ TEST(MitsubaXmlShapes, PlyAsciiAndBinaryAgree) {
   binary.append(reinterpret_cast<const char*>(xyz), sizeof xyz);  // the test host is little-endian
   binary += static_cast<char>(4);
   for (int32_t i : {0, 1, 2, 3}) binary.append(reinterpret_cast<const char*>(&i), 4);
+  // The same quad big-endian, with double coordinates and short indices.
+  std::string big =
+      "ply\nformat binary_big_endian 1.0\nelement vertex 4\nproperty double x\n"
+      "property double y\nproperty double z\nelement face 1\n"
+      "property list uchar short vertex_indices\nend_header\n";
+  for (const float f : xyz) {
+    const double d = f;
+    unsigned char raw[8];
+    std::memcpy(raw, &d, 8);
+    for (int i = 7; i >= 0; --i) big += static_cast<char>(raw[i]);
+  }
+  big += static_cast<char>(4);
+  for (const char i : {0, 1, 2, 3}) big += std::string{'\0', i};
+  EXPECT_EQ(parse_ply_mesh(big, "big.ply").triangles.size(), 2u);
+  EXPECT_EQ(parse_ply_mesh(big, "big.ply").positions, parse_ply_mesh(ascii, "a.ply").positions);
   const TriangleMesh a = parse_ply_mesh(ascii, "a.ply");
   const TriangleMesh b = parse_ply_mesh(binary, "b.ply");
   EXPECT_EQ(a.positions, b.positions);
@@ -295,6 +310,11 @@ TEST(MitsubaXmlShapes, BrokenPlyFilesAreErrors) {
   const std::string good =
       ply_header("ascii", 3, 1, true) + "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n";
   EXPECT_NO_THROW(parse_ply_mesh(good, "g.ply"));
+  // An element with no properties holds no data: a huge count must not loop (found by
+  // reading the reader for hangs before fuzzing it).
+  std::string empty_element = good;
+  empty_element.insert(empty_element.find("end_header"), "element nothing 1000000000000000\n");
+  EXPECT_NO_THROW(parse_ply_mesh(empty_element, "e.ply"));
   const auto error = [](const std::string& bytes) {
     try {
       parse_ply_mesh(bytes, "bad.ply");

@@ -9,6 +9,8 @@ endfunction()
 
 gibench_add_fuzzer(scene_loader)
 gibench_add_fuzzer(obj_mesh)
+gibench_add_fuzzer(ply_mesh)
+gibench_add_fuzzer(mitsuba_xml)
 # The matrix configuration reader is built from its own sources rather than by linking
 # gibench_harness, so the fuzz build does not compile the whole command-line tool (the CI
 # smoke run builds every target). It needs the algorithm registry to check variants.
