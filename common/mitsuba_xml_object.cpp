@@ -20,6 +20,13 @@ bool is_plugin_tag(std::string_view tag) {
   return std::find(kPluginTags.begin(), kPluginTags.end(), tag) != kPluginTags.end();
 }
 
+const std::vector<std::string_view> kValueTags = {
+    "float", "integer", "boolean", "string", "rgb", "spectrum", "point", "vector", "transform"};
+
+bool is_value_tag(std::string_view tag) {
+  return std::find(kValueTags.begin(), kValueTags.end(), tag) != kValueTags.end();
+}
+
 std::string quoted_list(const std::vector<std::string>& names) {
   std::string out;
   for (const auto& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
@@ -294,6 +301,11 @@ void MitsubaObject::finish() const {
       if (target->tag == "texture") refuse_texture(*target, child);
     }
     const std::string* name = child.attribute("name");
+    if (!is_plugin_tag(child.tag) && !is_value_tag(child.tag) && child.tag != "ref")
+      child.location.fail(fmt::format(
+          "unknown element <{}> inside {}; parameters are <float>, <integer>, <boolean>, "
+          "<string>, <rgb>, <spectrum>, <point>, <vector>, <transform>",
+          child.tag, element_->describe()));
     if (is_plugin_tag(target->tag) || child.tag == "ref")
       child.location.fail(
           fmt::format("{} cannot contain {}{}; it takes {}", element_->describe(), child.describe(),

@@ -442,6 +442,12 @@ TEST(MitsubaXmlErrors, SayFileLineAndColumn) {
   EXPECT_CONTAINS(error_of(scene_xml(
                       "\n<shape type=\"rectangle\"><float name=\"radius\" value=\"1\"/></shape>")),
                   "test.xml: 6:25: unsupported parameter 'radius' of <shape type=\"rectangle\">");
+  EXPECT_CONTAINS(error_of(scene_xml("\n<sphere/>")),
+                  "test.xml: 6:1: unsupported element <sphere> in <scene>; supported: <sensor>");
+  EXPECT_CONTAINS(error_of(scene_xml("\n<shape type=\"cube\"><colour name=\"c\"/></shape>")),
+                  "test.xml: 6:20: unknown element <colour> inside <shape type=\"cube\">");
+  EXPECT_CONTAINS(error_of(scene_xml("\n<shape type=\"cube\" typo=\"1\"/>")),
+                  "6:1: unknown attribute 'typo' on <shape>");
   EXPECT_CONTAINS(error_of(scene_xml("\n<medium type=\"homogeneous\"/>")),
                   "test.xml: 6:1: <medium type=\"homogeneous\"> is not supported");
   EXPECT_CONTAINS(error_of(scene_xml("\n<shape type=\"serialized\"/>")),
