@@ -7,6 +7,7 @@
 #include <cctype>
 #include <map>
 #include <memory>
+#include <optional>
 
 #include "common/input_error.h"
 #include "common/json_reader.h"
@@ -63,6 +64,41 @@ size_t element_start(const pugi::xml_node& node, std::string_view text) {
   return offset > 0 && offset <= text.size() && text[offset - 1] == '<' ? offset - 1 : offset;
 }
 
+// The offset of the first byte that does not belong to a well-formed UTF-8 sequence (RFC 3629:
+// no overlong forms, no surrogates, nothing above U+10FFFF), or nullopt. Names and values from
+// the XML go into JSON documents and messages, which must be valid UTF-8.
+std::optional<size_t> first_invalid_utf8(std::string_view text) {
+  size_t i = 0;
+  while (i < text.size()) {
+    const auto byte = [&](size_t k) { return static_cast<unsigned char>(text[k]); };
+    const unsigned char c = byte(i);
+    size_t length = 0;
+    unsigned char lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if (c >= 0xC2 && c <= 0xDF) {
+      length = 2;
+    } else if (c >= 0xE0 && c <= 0xEF) {
+      length = 3;
+      if (c == 0xE0) lo = 0xA0;
+      if (c == 0xED) hi = 0x9F;
+    } else if (c >= 0xF0 && c <= 0xF4) {
+      length = 4;
+      if (c == 0xF0) lo = 0x90;
+      if (c == 0xF4) hi = 0x8F;
+    } else {
+      return i;
+    }
+    if (i + length > text.size()) return i;
+    if (byte(i + 1) < lo || byte(i + 1) > hi) return i;
+    for (size_t k = 2; k < length; ++k)
+      if ((byte(i + k) & 0xC0) != 0x80) return i;
+    i += length;
+  }
+  return std::nullopt;
+}
+
 bool is_parameter_char(char c) {
   return std::isalnum(static_cast<unsigned char>(c)) != 0 || c == '_';
 }
@@ -85,6 +121,10 @@ class DocumentReader {
       included_from->fail(fmt::format("includes nested deeper than {}", kMaxIncludeDepth));
     include_stack_.push_back(key);
 
+    if (const auto bad = first_invalid_utf8(text))
+      throw InputError(name, LineIndex(text).at(*bad).describe(),
+                       fmt::format("invalid UTF-8 (byte 0x{:02X}): scene files are UTF-8 text",
+                                   static_cast<unsigned char>(text[*bad])));
     pugi::xml_document doc;
     const pugi::xml_parse_result parsed =
         doc.load_buffer(text.data(), text.size(), pugi::parse_default, pugi::encoding_utf8);
@@ -153,8 +193,15 @@ class DocumentReader {
     element.location = {file, lines.at(element_start(node, text))};
     if (depth >= kMaxXmlNesting)
       element.location.fail(fmt::format("elements nested deeper than {}", kMaxXmlNesting));
-    for (const pugi::xml_attribute& a : node.attributes())
+    for (const pugi::xml_attribute& a : node.attributes()) {
       element.attributes.emplace_back(a.name(), substitute(a.value(), element.location));
+      // A character reference (&#xD800;) can decode to something that is not UTF-8.
+      if (first_invalid_utf8(element.attributes.back().second))
+        element.location.fail(fmt::format(
+            "attribute '{}' of <{}> decodes to invalid UTF-8 (a character reference to a "
+            "surrogate or beyond U+10FFFF?)",
+            a.name(), element.tag));
+    }
 
     for (const pugi::xml_node& child : node.children()) {
       if (child.type() == pugi::node_pcdata || child.type() == pugi::node_cdata) {

@@ -465,6 +465,13 @@ TEST(MitsubaXmlErrors, SayFileLineAndColumn) {
       "expected a number > 0, got -1");
   EXPECT_CONTAINS(error_of(scene_xml("\n<shape type=\"sphere\">\n</shap>")),
                   "test.xml: 7:3: XML syntax error: Start-end tags mismatch");
+  // Found by the mitsuba_xml fuzzer: a non-UTF-8 id made the JSON document throw a
+  // nlohmann type_error instead of an InputError.
+  EXPECT_CONTAINS(error_of(scene_xml("\n<bsdf type=\"diffuse\" id=\"gr\x92"
+                                     "en\"/>")),
+                  "test.xml: 6:28: invalid UTF-8 (byte 0x92)");
+  EXPECT_CONTAINS(error_of(scene_xml("\n<bsdf type=\"diffuse\" id=\"&#xD800;\"/>")),
+                  "decodes to invalid UTF-8");
   EXPECT_CONTAINS(error_of("<scene version=\"0.6.0\"/>"), "Mitsuba 0.x syntax");
   EXPECT_CONTAINS(error_of("<scene/>"), "needs the attribute 'version'");
   EXPECT_CONTAINS(error_of("<scene version=\"3.0.0\"/>"), "the scene has no <sensor>");
