@@ -58,21 +58,17 @@ std::optional<double> conformal_scale(const glm::dmat3& a) {
   return std::sqrt(s2);
 }
 
-bool is_rough_bsdf(std::string_view type) {
-  return type == "roughconductor" || type == "roughdielectric" || type == "plastic" ||
-         type == "roughplastic" || type == "principled" || type == "principledthin";
+bool is_layered_bsdf(std::string_view type) {
+  return type == "plastic" || type == "roughplastic" || type == "principled" ||
+         type == "principledthin";
 }
 
-// --- where the rough BSDFs will map ------------------------------------------------------
-// gibench has no glossy (microfacet) material yet; GGX glossy materials are being added
-// separately. Until then every rough or layered BSDF is refused here, and only here: this is
-// the one function to change when they land (roughconductor → glossy conductor with `alpha`,
-// roughdielectric → rough glass, plastic/roughplastic → a layered diffuse + specular coat).
-[[noreturn]] void refuse_rough_bsdf(const MitsubaObject& bsdf) {
+// The layered and principled BSDFs have no gibench material (docs/scene-format.md, "BSDFs").
+[[noreturn]] void refuse_layered_bsdf(const MitsubaObject& bsdf) {
   bsdf.fail(fmt::format(
-      "the '{}' BSDF is not supported yet: gibench has no glossy (microfacet) material; "
-      "supported BSDFs: 'diffuse', 'conductor' (smooth, material=\"none\"), 'dielectric', "
-      "'twosided'",
+      "the '{}' BSDF is not supported: gibench has no layered (coated) material; supported "
+      "BSDFs: 'diffuse', 'conductor' (smooth, material=\"none\"), 'roughconductor' and "
+      "'roughdielectric' (GGX), 'dielectric', 'twosided'",
       bsdf.type()));
 }
 
@@ -303,26 +299,12 @@ class MitsubaSceneMapper {
            {"albedo", triple(b.get_color_or("reflectance", dvec3(kDefaultDiffuseReflectance),
                                             kUnitInterval))}};
     } else if (type == "conductor") {
-      const std::string preset = b.get_string_or("material", "none");
-      if (b.has("eta") || b.has("k") || preset != "none")
-        b.fail(
-            "only the ideal mirror (material=\"none\", no eta/k) is supported: gibench's "
-            "mirror has a constant reflectance and no Fresnel term; give "
-            "specular_reflectance instead");
+      refuse_conductor_fresnel(b);
       m = {{"type", "mirror"},
            {"reflectance",
             triple(b.get_color_or("specular_reflectance", dvec3(1.0), kUnitInterval))}};
     } else if (type == "dielectric") {
-      const double inside = refractive_index(b, "int_ior", "bk7");
-      const double outside = refractive_index(b, "ext_ior", "air");
-      for (const char* tint : {"specular_reflectance", "specular_transmittance"})
-        if (const auto c = b.get_color(tint))
-          if (*c != dvec3(1.0))
-            b.fail(
-                fmt::format("{} must be 1 (or absent): gibench's dielectric is clear glass "
-                            "with no tint",
-                            tint));
-      m = {{"type", "dielectric"}, {"ior", inside / outside}};
+      m = {{"type", "dielectric"}, {"ior", clear_glass_ior(b)}};
     } else if (type == "twosided") {
       const auto inner = b.plugins("bsdf");
       if (inner.size() != 1)
@@ -335,16 +317,79 @@ class MitsubaSceneMapper {
       bool inner_one_sided = true;
       m = map_bsdf(*inner[0].element, inner_one_sided);
       one_sided = false;
-    } else if (is_rough_bsdf(type)) {
-      refuse_rough_bsdf(b);
+    } else if (type == "roughconductor" || type == "roughdielectric") {
+      m = map_rough_bsdf(b);
+    } else if (is_layered_bsdf(type)) {
+      refuse_layered_bsdf(b);
     } else {
       b.fail(
           "unsupported BSDF type; supported: 'diffuse', 'conductor' (smooth, "
-          "material=\"none\"), 'dielectric', 'twosided' ('roughconductor', 'roughdielectric' and "
-          "'plastic' wait for gibench's glossy materials)");
+          "material=\"none\"), 'roughconductor' and 'roughdielectric' (GGX), 'dielectric', "
+          "'twosided'");
     }
     b.finish();
     return m;
+  }
+
+  // A conductor must be Mitsuba's ideal reflector (material "none", no eta/k): gibench's
+  // mirror has a constant reflectance and its rough conductor Schlick's Fresnel from F0.
+  static void refuse_conductor_fresnel(MitsubaObject& b) {
+    const std::string preset = b.get_string_or("material", "none");
+    if (b.has("eta") || b.has("k") || preset != "none")
+      b.fail(
+          "only the ideal reflector (material=\"none\", no eta/k) is supported: gibench's "
+          "conductors have no complex index of refraction; give specular_reflectance instead");
+  }
+
+  // n_inside / n_outside of an untinted dielectric.
+  double clear_glass_ior(MitsubaObject& b) {
+    const double inside = refractive_index(b, "int_ior", "bk7");
+    const double outside = refractive_index(b, "ext_ior", "air");
+    for (const char* tint : {"specular_reflectance", "specular_transmittance"})
+      if (const auto c = b.get_color(tint))
+        if (*c != dvec3(1.0))
+          b.fail(fmt::format(
+              "{} must be 1 (or absent): gibench's dielectrics are clear glass with no tint",
+              tint));
+    return inside / outside;
+  }
+
+  // roughconductor and roughdielectric as gibench's rough_conductor and rough_dielectric
+  // (docs/scene-format.md, "BSDFs"): isotropic GGX only, α as given. Mitsuba's default
+  // distribution is Beckmann, so "ggx" must be named. A rough conductor maps only with
+  // specular_reflectance 1: Mitsuba's material="none" reflects specular_reflectance at every
+  // angle, gibench's follows Schlick's Fresnel from F0 = reflectance, and the two agree only
+  // where both reflect everything.
+  json map_rough_bsdf(MitsubaObject& b) {
+    const bool named = b.has("distribution");
+    const std::string distribution = b.get_string_or("distribution", "beckmann");
+    if (distribution != "ggx")
+      b.fail(fmt::format(
+          "distribution \"{}\"{} is not supported: gibench's microfacet materials are GGX; give "
+          "<string name=\"distribution\" value=\"ggx\"/>",
+          distribution, named ? "" : " (Mitsuba's default)"));
+    const Range roughness = Range::closed(1e-3, 1.0);
+    double alpha = b.get_float_or("alpha", 0.1, roughness);
+    const auto alpha_u = b.get_float("alpha_u", roughness);
+    const auto alpha_v = b.get_float("alpha_v", roughness);
+    if (alpha_u || alpha_v) {
+      if (!alpha_u || !alpha_v || *alpha_u != *alpha_v || b.has("alpha"))
+        b.fail(
+            "anisotropic roughness is not supported: give one alpha (or alpha_u = alpha_v, "
+            "without alpha)");
+      alpha = *alpha_u;
+    }
+    b.get_boolean_or("sample_visible", true);  // how Mitsuba samples, not what it renders
+    if (b.type() == "roughdielectric")
+      return {{"type", "rough_dielectric"}, {"ior", clear_glass_ior(b)}, {"roughness", alpha}};
+    refuse_conductor_fresnel(b);
+    if (const auto c = b.get_color("specular_reflectance"))
+      if (*c != dvec3(1.0))
+        b.fail(
+            "specular_reflectance must be 1 (or absent) on a roughconductor: gibench's rough "
+            "conductor follows Schlick's Fresnel from F0, Mitsuba's material=\"none\" reflects "
+            "specular_reflectance at every angle, and the two agree only at 1");
+    return {{"type", "rough_conductor"}, {"reflectance", {1.0, 1.0, 1.0}}, {"roughness", alpha}};
   }
 
   // A number, or a name from common/refractive_index_table.h.

@@ -4,7 +4,7 @@
 # must agree. Sample budgets rather than time budgets, so the run is the same on any machine:
 # about 4 M camera samples per Cornell pin, 4 x 256 spp per furnace (closed forms, unlimited
 # bounces), 16 seeds x 4 passes per sppm pin (2 on glass-table, whose closed room makes a pass
-# slower), 4 x 16 spp on the bdpt pin of door-ajar. Then the mutation
+# slower), 4 x 16 spp on the bdpt pin of door-ajar, 4 x 64 spp on glossy-plates. Then the mutation
 # check on real data: the shipped caustic pin scaled by 0.97 must disagree (the unit tests
 # scale a small path pin; an sppm pin needs the shipped one's photons to show 3 %).
 # Usage: committed_pins_verify.sh PATH/TO/gibench PATH/TO/pin_scale SOURCE_DIR
@@ -35,6 +35,7 @@ verify_pass --spp 256 "${furnaces[@]}"
 verify_pass --scene "$scenes/caustic-point.json" --spp 4
 verify_pass --scene "$scenes/door-ajar.json" --spp 16
 verify_pass --scene "$scenes/glass-table.json" --spp 2
+verify_pass --scene "$scenes/glossy-plates.json" --spp 64
 
 mkdir -p "$work/broken"
 cp -r "$pins/caustic-point-32x32" "$work/broken/"

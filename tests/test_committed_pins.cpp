@@ -46,7 +46,8 @@ TEST(CommittedPins, EveryPinMatchesItsSceneAndItsExrHash) {
 // 64 times the largest run measured against it, and for the matrix's 3-second cells twice
 // what this machine reaches (a faster machine): path 346 spp at 128x128, sppm 2.82 M photons
 // at 20,000 per pass (glass-table, a closed room: 2.04 M); bdpt on door-ajar reaches 40 spp,
-// and its pin holds 64 x that, not twice (docs/references.md says so); for the check suite 64 x its
+// and its pin holds 64 x that, not twice (docs/references.md says so); the path tracer reaches
+// 466 spp on glossy-plates; for the check suite 64 x its
 // pooled 1,024 spp, and 64 x a 64-pass sppm run at 20,000 photons per pass.
 TEST(CommittedPins, TheShippedPinsHoldWhatTheDocumentationPromises) {
   struct Expected {
@@ -65,6 +66,7 @@ TEST(CommittedPins, TheShippedPinsHoldWhatTheDocumentationPromises) {
       {"caustic-point-128x128", {"sppm", 64ull * 2 * 2820000}},
       {"door-ajar-128x128", {"bdpt", 64 * 40}},
       {"glass-table-128x128", {"sppm", 64ull * 2 * 2040000}},
+      {"glossy-plates-128x128", {"path", 64 * 2 * 466}},
   };
   for (const auto& [name, expected] : shipped) {
     SCOPED_TRACE(name);

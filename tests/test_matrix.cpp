@@ -604,7 +604,14 @@ TEST(MatrixDefault, EmbeddedDefaultIsValid) {
   EXPECT_GE(config.budgets.size(), 4u);
   EXPECT_GE(config.seeds.size(), 2u);
   EXPECT_GE(config.scenes.size(), 3u);
-  for (const auto& scene : config.scenes) EXPECT_TRUE(fs::exists(scene)) << scene;
+  // Every scene has its pin at the matrix's resolution, so a run renders no reference.
+  ASSERT_TRUE(config.reference_pinned_folder);
+  for (const auto& scene : config.scenes) {
+    EXPECT_TRUE(fs::exists(scene)) << scene;
+    const fs::path pin =
+        *config.reference_pinned_folder / (scene.stem().string() + "-128x128") / "reference.exr";
+    EXPECT_TRUE(fs::exists(pin)) << pin;
+  }
 }
 
 // The shipped matrix of the hard light-transport scenes: it parses, and every scene has its

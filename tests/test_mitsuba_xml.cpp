@@ -370,6 +370,42 @@ TEST(MitsubaXmlBsdfs, Mapping) {
   EXPECT_NEAR(m.ior, 1.333, 1e-6);
 }
 
+// Mutation check: the conductor mapped with a fixed roughness 0.1, or the dielectrics' ior
+// inverted (outside / inside), made this test fail.
+TEST(MitsubaXmlBsdfs, RoughOnesAreGgxMicrofacets) {
+  Material m = material_of(
+      R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha" value="0.2"/></bsdf>)");
+  EXPECT_EQ(m.kind, MaterialKind::RoughConductor);
+  expect_near(m.albedo, vec3(1.0f));
+  EXPECT_FLOAT_EQ(m.roughness, 0.2f);
+  m = material_of(
+      R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.3"/><float name="alpha_v" value="0.3"/></bsdf>)");
+  EXPECT_FLOAT_EQ(m.roughness, 0.3f);
+  m = material_of(
+      R"(<bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="int_ior" value="1.5"/><float name="ext_ior" value="1.25"/></bsdf>)");
+  EXPECT_EQ(m.kind, MaterialKind::RoughDielectric);
+  EXPECT_NEAR(m.ior, 1.2, 1e-6);
+  EXPECT_FLOAT_EQ(m.roughness, 0.1f);  // Mitsuba's default alpha
+  EXPECT_CONTAINS(error_of(scene_xml(R"(<bsdf type="roughconductor"/>)")),
+                  "distribution \"beckmann\" (Mitsuba's default) is not supported");
+  EXPECT_CONTAINS(
+      error_of(scene_xml(
+          R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha_u" value="0.1"/><float name="alpha_v" value="0.3"/></bsdf>)")),
+      "anisotropic roughness is not supported");
+  EXPECT_CONTAINS(
+      error_of(scene_xml(
+          R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/><rgb name="specular_reflectance" value="0.9 0.9 0.9"/></bsdf>)")),
+      "specular_reflectance must be 1");
+  EXPECT_CONTAINS(
+      error_of(scene_xml(
+          R"(<bsdf type="roughconductor"><string name="distribution" value="ggx"/><float name="alpha" value="0"/></bsdf>)")),
+      "alpha");
+  EXPECT_CONTAINS(
+      error_of(scene_xml(
+          R"(<bsdf type="roughdielectric"><string name="distribution" value="ggx"/><float name="specular_transmittance" value="0.5"/></bsdf>)")),
+      "specular_transmittance must be 1");
+}
+
 TEST(MitsubaXmlBsdfs, ReferencedAndSharedById) {
   const Scene s = parse(scene_xml(R"(<bsdf type="diffuse" id="grey"/>
     <shape type="rectangle"><ref id="grey"/></shape>
@@ -381,12 +417,12 @@ TEST(MitsubaXmlBsdfs, ReferencedAndSharedById) {
 TEST(MitsubaXmlBsdfs, RefusedOnesSayWhy) {
   EXPECT_CONTAINS(
       error_of(scene_xml(R"(
-<bsdf type="roughconductor" id="r"/>)")),
-      "test.xml: 6:1: <bsdf type=\"roughconductor\" id=\"r\">: the 'roughconductor' BSDF "
-      "is not supported yet");
+<bsdf type="plastic" id="r"/>)")),
+      "test.xml: 6:1: <bsdf type=\"plastic\" id=\"r\">: the 'plastic' BSDF is not supported: "
+      "gibench has no layered (coated) material");
   EXPECT_CONTAINS(
       error_of(scene_xml(R"(<bsdf type="conductor"><string name="material" value="Au"/></bsdf>)")),
-      "only the ideal mirror");
+      "only the ideal reflector");
   EXPECT_CONTAINS(error_of(scene_xml(
                       R"(<bsdf type="dielectric"><string name="int_ior" value="glas"/></bsdf>)")),
                   "unknown int_ior \"glas\"");
@@ -513,17 +549,24 @@ TEST(SceneFormats, OtherFormatsAreRefusedByName) {
   }
 }
 
-// --- the Cornell box, both ways ------------------------------------------------------------
+// --- the JSON scenes and their XML twins -------------------------------------------------
+
+// A material as the soups below compare it: kind, albedo and roughness.
+using MaterialRecord = std::tuple<int, std::array<float, 3>, float>;
+MaterialRecord material_record(const Material& m) {
+  return {static_cast<int>(m.kind), std::array<float, 3>{m.albedo.x, m.albedo.y, m.albedo.z},
+          m.roughness};
+}
 
 // Every triangle of a scene with its material and emission, rotated to start at its smallest
 // corner (keeping the winding) and sorted: the scene's content independent of how it is split
-// into shapes and vertex lists.
-using TriangleRecord =
-    std::tuple<std::array<float, 9>, int, std::array<float, 3>, std::array<float, 3>, bool>;
+// into shapes and vertex lists. Spheres are left to sphere_soup.
+using TriangleRecord = std::tuple<std::array<float, 9>, MaterialRecord, std::array<float, 3>, bool>;
 
 std::vector<TriangleRecord> triangle_soup(const Scene& scene) {
   std::vector<TriangleRecord> soup;
   for (const Shape& s : scene.shapes) {
+    if (s.kind == ShapeKind::Sphere) continue;
     EXPECT_EQ(s.kind, ShapeKind::Mesh);
     EXPECT_TRUE(s.mesh.normals.empty());
     const Material& m = scene.materials.at(s.material);
@@ -537,10 +580,26 @@ std::vector<TriangleRecord> triangle_soup(const Scene& scene) {
       std::rotate(corners.begin(), corners.begin() + smallest, corners.end());
       std::array<float, 9> flat;
       for (size_t i = 0; i < 9; ++i) flat[i] = corners[i / 3][i % 3];
-      soup.emplace_back(
-          flat, static_cast<int>(m.kind), std::array<float, 3>{m.albedo.x, m.albedo.y, m.albedo.z},
-          std::array<float, 3>{s.emission.x, s.emission.y, s.emission.z}, s.two_sided_emission);
+      soup.emplace_back(flat, material_record(m),
+                        std::array<float, 3>{s.emission.x, s.emission.y, s.emission.z},
+                        s.two_sided_emission);
     }
+  }
+  std::sort(soup.begin(), soup.end());
+  return soup;
+}
+
+// Every analytic sphere: centre, radius, material and emission, sorted.
+using SphereRecord = std::tuple<std::array<float, 4>, MaterialRecord, std::array<float, 3>, bool>;
+std::vector<SphereRecord> sphere_soup(const Scene& scene) {
+  std::vector<SphereRecord> soup;
+  for (const Shape& s : scene.shapes) {
+    if (s.kind != ShapeKind::Sphere) continue;
+    const Sphere& g = s.sphere;
+    soup.emplace_back(std::array<float, 4>{g.center.x, g.center.y, g.center.z, g.radius},
+                      material_record(scene.materials.at(s.material)),
+                      std::array<float, 3>{s.emission.x, s.emission.y, s.emission.z},
+                      s.two_sided_emission);
   }
   std::sort(soup.begin(), soup.end());
   return soup;
@@ -571,12 +630,38 @@ TEST(MitsubaXmlCornellBox, LoadsToTheSameSceneAsTheJsonCornellBox) {
   EXPECT_EQ(json_soup.size(), 32u);
   ASSERT_EQ(json_soup.size(), xml_soup.size());
   for (size_t i = 0; i < json_soup.size(); ++i) {
-    const auto& [corners, kind, albedo, emission, two_sided] = xml_soup[i];
+    const auto& [corners, material, emission, two_sided] = xml_soup[i];
     EXPECT_TRUE(json_soup[i] == xml_soup[i])
         << "triangle " << i << " differs; the XML's starts at (" << corners[0] << ", " << corners[1]
-        << ", " << corners[2] << "), albedo " << albedo[0] << ", emission " << emission[0]
-        << ", kind " << kind << ", two-sided " << two_sided;
+        << ", " << corners[2] << "), albedo " << std::get<1>(material)[0] << ", emission "
+        << emission[0] << ", kind " << std::get<0>(material) << ", two-sided " << two_sided;
   }
+  EXPECT_EQ(required_features(json_scene).names(), required_features(xml_scene).names());
+}
+
+// Mutation check: the smoothest plate's alpha in the XML (0.01 → 0.02), one backdrop vertex
+// in scenes/mitsuba/meshes/glossy-plates-backdrop.obj (−12 → −12.5) or the largest light's
+// radius (0.9 → 0.8) each made this test fail.
+TEST(MitsubaXmlGlossyPlates, LoadsToTheSameSceneAsTheJsonGlossyPlates) {
+  const Scene json_scene = load_scene(kScenes / "glossy-plates.json");
+  const Scene xml_scene = load_scene(kScenes / "mitsuba" / "glossy-plates.xml");
+  // The XML's view direction is target − origin, normalised, and its up is made orthogonal to
+  // it: the same camera frame up to rounding.
+  const CameraDesc& a = json_scene.camera;
+  const CameraDesc& b = xml_scene.camera;
+  EXPECT_EQ(a.position, b.position);
+  expect_near(a.direction, b.direction, 1e-6f);
+  expect_near(glm::normalize(glm::cross(a.direction, a.up)),
+              glm::normalize(glm::cross(b.direction, b.up)), 1e-6f);
+  EXPECT_FLOAT_EQ(json_scene.camera.top, xml_scene.camera.top);
+  EXPECT_FLOAT_EQ(json_scene.camera.right, xml_scene.camera.right);
+  EXPECT_EQ(json_scene.camera.width, xml_scene.camera.width);
+  EXPECT_EQ(json_scene.camera.height, xml_scene.camera.height);
+  EXPECT_EQ(json_scene.background, xml_scene.background);
+  EXPECT_EQ(triangle_soup(json_scene).size(), 12u);  // four plates and two backdrop quads
+  EXPECT_TRUE(triangle_soup(json_scene) == triangle_soup(xml_scene));
+  EXPECT_EQ(sphere_soup(json_scene).size(), 4u);
+  EXPECT_TRUE(sphere_soup(json_scene) == sphere_soup(xml_scene));
   EXPECT_EQ(required_features(json_scene).names(), required_features(xml_scene).names());
 }
 

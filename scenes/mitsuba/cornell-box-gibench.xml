@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="utf-8"?>
 <!-- scenes/cornell-box.json written by hand in Mitsuba 3 XML: the same camera, materials and
-     quads (the meshes come from scenes/mitsuba/make_cornell_box_gibench_meshes.py).
+     quads (the meshes come from scenes/mitsuba/make_gibench_meshes.py).
      tests/test_mitsuba_xml.cpp checks that both files load to the same scene. -->
 <scene version="3.0.0">
   <default name="resolution" value="256"/>
