@@ -371,6 +371,8 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
       const int t = n - s;
       std::vector<bdpt::PathVertex> light(static_cast<size_t>(s));
       for (int k = 0; k < s; ++k) light[k] = x[static_cast<size_t>(n - 1 - k)];
+      // Reversed, each vertex's predecessor is the other neighbour (PathVertex::to_before).
+      for (int k = 1; k < s; ++k) bdpt::link_to_before(light[k], light[k - 1]);
       if (s > 0) {
         light[0].kind = bdpt::PathVertex::Kind::Light;
         light[0].delta = false;

@@ -1,23 +1,19 @@
 #include "algorithms/bdpt/connection.h"
 
+#include <optional>
+
 #include "algorithms/bdpt/mis_weight.h"
 #include "common/primary_samples.h"
 
 namespace gibench::bdpt {
 
-namespace {
-
-vec3 unit_towards(const PathVertex& from, const PathVertex& to) {
-  return glm::normalize(to.position() - from.position());
-}
-
-}  // namespace
-
 template <class Random>
 bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
              int t, Random& sampler, bool weighted, Contribution& out, WalkCounters& counters) {
   const SceneView& view = paths.view();
-  PathVertex sampled;  // s = 1: the light vertex the connection samples
+  // s = 1: the light vertex the connection samples, built only then (a PathVertex is a
+  // hundred-odd bytes to initialise, for every strategy otherwise).
+  std::optional<PathVertex> sampled;
   const PathVertex* sampled_light = nullptr;
   Color value(0.0f);
   Ray shadow;
@@ -27,7 +23,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     // The camera subpath reached a light by itself.
     const PathVertex& z = camera[t - 1];
     if (z.hit.emitter < 0) return false;
-    value = z.beta * paths.emitted(z, unit_towards(z, camera[t - 2]));
+    value = z.beta * paths.emitted(z, z.to_before);
     needs_shadow_ray = false;
   } else if (t == 1) {
     // Light tracing: join the light subpath's last vertex to the pinhole.
@@ -47,7 +43,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
       f = paths.emitted(y, towards_camera);
       if (y.on_surface()) cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     } else {
-      f = paths.scattering(y, unit_towards(y, light[s - 2]), towards_camera);
+      f = paths.scattering(y, y.to_before, towards_camera);
       cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     }
     value = y.beta * f * (cos_y * importance / distance2);
@@ -63,23 +59,24 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     LightSample sample;
     if (!lights.sample(z.position(), u_select, u, sample)) return false;
     const size_t picked = lights.pick(u_select);  // the light `sample` chose
-    const Color f = paths.scattering(z, sample.wi, unit_towards(z, camera[t - 2]));
+    const Color f = paths.scattering(z, sample.wi, z.to_before);
     // f' |cos θ_z| with the geometric cosine gives f_s |ω_i·n_s| (subpath_sampler.h).
     value = z.beta * f * sample.radiance *
             (std::fabs(glm::dot(sample.wi, z.hit.geometric_normal)) / sample.pdf);
     if (is_black(value)) return false;
-    sampled.kind = PathVertex::Kind::Light;
-    sampled.hit.position = sample.point;
-    sampled.hit.position_error = sample.point_error;
-    sampled.hit.geometric_normal = sample.normal;
-    sampled.hit.shading_normal = sample.normal;
+    PathVertex& vertex = sampled.emplace();
+    vertex.kind = PathVertex::Kind::Light;
+    vertex.hit.position = sample.point;
+    vertex.hit.position_error = sample.point_error;
+    vertex.hit.geometric_normal = sample.normal;
+    vertex.hit.shading_normal = sample.normal;
     const LightSampler::Entry& entry = lights.light(picked);
     if (entry.kind == LightSampler::Kind::Emitter)
-      sampled.hit.emitter = static_cast<int32_t>(entry.index);
-    sampled.light = static_cast<int32_t>(picked);
-    sampled.delta_light = sample.is_delta;
-    sampled.pdf_forward = paths.light_origin_pdf(sampled);
-    sampled_light = &sampled;
+      vertex.hit.emitter = static_cast<int32_t>(entry.index);
+    vertex.light = static_cast<int32_t>(picked);
+    vertex.delta_light = sample.is_delta;
+    vertex.pdf_forward = paths.light_origin_pdf(vertex);
+    sampled_light = &vertex;
     shadow = sample.is_delta
                  ? view.spawn_ray_to(z.hit, sample.point)
                  : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
@@ -92,8 +89,8 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     const float distance2 = glm::dot(d, d);
     if (!(distance2 > 0.0f)) return false;
     const vec3 y_to_z = d / std::sqrt(distance2);
-    const Color f_y = paths.scattering(y, unit_towards(y, light[s - 2]), y_to_z);
-    const Color f_z = paths.scattering(z, -y_to_z, unit_towards(z, camera[t - 2]));
+    const Color f_y = paths.scattering(y, y.to_before, y_to_z);
+    const Color f_z = paths.scattering(z, -y_to_z, z.to_before);
     const float geometry = std::fabs(glm::dot(y.hit.geometric_normal, y_to_z)) *
                            std::fabs(glm::dot(z.hit.geometric_normal, y_to_z)) / distance2;
     value = y.beta * f_y * f_z * z.beta * geometry;

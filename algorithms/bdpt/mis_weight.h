@@ -26,7 +26,8 @@
 namespace gibench::bdpt {
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
-// `sampled_light` when s = 1 and it is given) joined to the first t of `camera`.
+// `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with
+// their edges cached (link_to_before).
 float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
                  const PathVertex* camera, int t, const PathVertex* sampled_light);
 

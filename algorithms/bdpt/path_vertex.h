@@ -30,6 +30,16 @@ struct PathVertex {
   bool delta = false;        // scattered by a specular BSDF
   bool delta_light = false;  // a light vertex of a point light (a delta in position)
   int32_t light = -1;        // light vertices: the light (LightSampler index)
+  // The edge to the vertex before this one on its own subpath, kept because every strategy
+  // that connects here needs it (link_to_before; unset on a subpath's first vertex):
+  //   to_before: unit, towards that vertex (the BSDF's outgoing direction here);
+  //   distance2_before: the squared edge length;
+  //   cos_before_over_distance: |cos θ| at that vertex over the edge length, 1 when it lies
+  //     on no surface (the camera, a point light): the factors of solid_angle_to_area
+  //     that convert a density here towards it to its area measure.
+  vec3 to_before{0.0f};
+  float distance2_before = 0.0f;
+  float cos_before_over_distance = 1.0f;
 
   const vec3& position() const { return hit.position; }
   // The vertex lies on a surface: densities converted to it carry its cosine.
@@ -49,6 +59,26 @@ inline float solid_angle_to_area(float pdf_solid_angle, const vec3& from, const 
   if (to.on_surface())
     pdf *= std::fabs(glm::dot(to.hit.geometric_normal, d)) / std::sqrt(distance2);
   return pdf;
+}
+
+// Fills v's edge to `before`, its predecessor on its subpath (PathVertex::to_before). The
+// values are those solid_angle_to_area and glm::normalize compute from the two positions,
+// bit for bit (negating a difference or a dot product is exact), so the cached edge changes
+// no result.
+inline void link_to_before(PathVertex& v, const PathVertex& before) {
+  const vec3 d = before.position() - v.position();
+  v.to_before = glm::normalize(d);
+  v.distance2_before = glm::dot(d, d);
+  v.cos_before_over_distance =
+      before.on_surface()
+          ? std::fabs(glm::dot(before.hit.geometric_normal, d)) / std::sqrt(v.distance2_before)
+          : 1.0f;
+}
+
+// solid_angle_to_area from v to its predecessor, from the cached edge.
+inline float solid_angle_to_area_before(float pdf_solid_angle, const PathVertex& v) {
+  if (!(v.distance2_before > 0.0f)) return 0.0f;
+  return pdf_solid_angle / v.distance2_before * v.cos_before_over_distance;
 }
 
 }  // namespace gibench::bdpt

@@ -98,14 +98,18 @@ void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& samp
     } else {
       ++counters.extension_rays;
     }
-    SurfaceHit hit;
-    if (!view_.intersect(ray, hit, first_ray && from_camera)) return;
-    PathVertex vertex;
+    // The vertex is built in place, not copied in: it is dropped again if the ray escapes.
+    PathVertex& vertex = path.emplace_back();
+    const PathVertex& from = path[path.size() - 2];
+    if (!view_.intersect(ray, vertex.hit, first_ray && from_camera)) {
+      path.pop_back();
+      return;
+    }
+    const SurfaceHit& hit = vertex.hit;
     vertex.kind = PathVertex::Kind::Surface;
-    vertex.hit = hit;
     vertex.beta = beta;
-    vertex.pdf_forward = solid_angle_to_area(pdf_direction, path.back().position(), vertex);
-    path.push_back(vertex);
+    vertex.pdf_forward = solid_angle_to_area(pdf_direction, from.position(), vertex);
+    link_to_before(vertex, from);
     if (!below_limit(path.size(), max_vertices)) return;
 
     const vec3 wo = -ray.direction;  // back to the vertex before
@@ -124,7 +128,7 @@ void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& samp
       pdf_direction = scattered.pdf;
       pdf_reverse = bsdf_pdf(hit, scattered.wi, wo);
     }
-    before.pdf_reverse = solid_angle_to_area(pdf_reverse, here.position(), before);
+    before.pdf_reverse = solid_angle_to_area_before(pdf_reverse, here);
     beta *= scattered.weight;
     // Scatterings so far, this one included: path.size() − 1 (the first vertex is the
     // camera or the light).
