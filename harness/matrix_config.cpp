@@ -145,9 +145,10 @@ MatrixConfig load_matrix_config(const fs::path& file) {
 }
 
 MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
-  // Sized to finish in well under five minutes on a 2-core machine: every algorithm variant, on the
-  // Cornell box, its spheres variant, the furnace and a point-light caustic (where photon
-  // mapping shines and the path tracer cannot go), at 128x128, at two equal-sample and two
+  // Sized to finish in about five minutes on a 2-core machine: every algorithm variant, on the
+  // Cornell box, its spheres variant, the furnace, a point-light caustic (where photon
+  // mapping shines and the path tracer cannot go) and Veach's glossy plates (the MIS test,
+  // which only path, bdpt and mlt can model), at 128x128, at two equal-sample and two
   // equal-time budgets, two seeds each. A time budget covers prepare + render and ends within
   // 5% of its seconds only when one pass is finer than that, so the coarse-grained
   // algorithms run with finer passes than their defaults: SPPM traces 20,000 photons per pass
@@ -155,7 +156,7 @@ MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
   // gathers with one ray per camera sample (a pass of 1 sample per pixel with 8 gather rays
   // takes about 0.6 s at this resolution, longer than the shorter budget allows). The
   // references are the committed pins (docs/references.md), so no reference is rendered:
-  // measured at 4 min 43 s on 2 cores (docs/performance.md, "The matrix harness"). The
+  // measured at 5 min 36 s on 2 cores (docs/performance.md, "The matrix harness"). The
   // scenes of hard light transport (door-ajar, glass-table) have their own shipped matrix,
   // scenes/matrices/light-transport.json, which would double this one's time.
   const json config = {
