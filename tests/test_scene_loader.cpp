@@ -15,6 +15,8 @@
 #include "common/obj_mesh.h"
 #include "common/scene.h"
 #include "common/scene_loader.h"
+#include "tests/expect_contains.h"
+#include "tests/temp_dir.h"
 
 namespace gibench {
 namespace {
@@ -24,37 +26,9 @@ using json = nlohmann::json;
 
 const fs::path kScenes = GIBENCH_SCENES_DIR;
 
-// GoogleTest without GoogleMock: a substring check that prints both strings on failure.
-::testing::AssertionResult contains(const std::string& text, const std::string& part) {
-  if (text.find(part) != std::string::npos) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure()
-         << "\"" << text << "\"\n  does not contain \"" << part << "\"";
-}
-#define EXPECT_CONTAINS(text, part) EXPECT_TRUE(contains((text), (part)))
-
-// A fresh folder under the system temp dir, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path_ = fs::temp_directory_path() / ("gibench_test_scene_loader_" + std::to_string(::getpid()) +
-                                         "_" + std::to_string(counter++));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path p = path_ / name;
-    fs::create_directories(p.parent_path());
-    std::ofstream(p, std::ios::binary) << text;
-    return p;
-  }
-
- private:
-  fs::path path_;
+// A TempDir named after this test binary.
+struct TempDir : testing::TempDir {
+  TempDir() : testing::TempDir("gibench_test_scene_loader") {}
 };
 
 // The smallest valid scene; tests change one thing at a time.
