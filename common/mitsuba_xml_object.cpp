@@ -234,20 +234,21 @@ dvec3 MitsubaObject::get_color_or(std::string_view name, const dvec3& fallback,
   return get_color(name, range).value_or(fallback);
 }
 
-std::optional<dvec3> MitsubaObject::get_point(std::string_view name) {
-  const XmlElement* e = property(name, {"point"}, "a <point>");
+std::optional<dvec3> MitsubaObject::get_triple(std::string_view name, std::string_view tag,
+                                               std::string_view what) {
+  const XmlElement* e = property(name, {tag}, what);
   if (!e) return std::nullopt;
   e->allow_attributes({"name", "value", "x", "y", "z"});
   e->forbid_children();
   return parse_xml_triple(*e, dvec3(0.0));
 }
 
+std::optional<dvec3> MitsubaObject::get_point(std::string_view name) {
+  return get_triple(name, "point", "a <point>");
+}
+
 std::optional<dvec3> MitsubaObject::get_vector(std::string_view name) {
-  const XmlElement* e = property(name, {"vector"}, "a <vector>");
-  if (!e) return std::nullopt;
-  e->allow_attributes({"name", "value", "x", "y", "z"});
-  e->forbid_children();
-  return parse_xml_triple(*e, dvec3(0.0));
+  return get_triple(name, "vector", "a <vector>");
 }
 
 std::optional<glm::dmat4> MitsubaObject::get_transform(std::string_view name) {

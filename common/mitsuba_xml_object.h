@@ -85,6 +85,9 @@ class MitsubaObject {
   // that name has another tag (a texture for a colour, a string for a number).
   const XmlElement* property(std::string_view name, std::initializer_list<std::string_view> tags,
                              std::string_view expected);
+  // `<point>` or `<vector>` (`tag`), as "value" or x/y/z attributes.
+  std::optional<dvec3> get_triple(std::string_view name, std::string_view tag,
+                                  std::string_view what);
   std::string supported_list() const;
 
   const XmlElement* element_;
