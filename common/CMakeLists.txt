@@ -18,6 +18,7 @@ add_library(gibench_common STATIC
   metrics.cpp
   mitsuba_builtin_meshes.cpp
   mitsuba_xml_document.cpp
+  mitsuba_xml_export.cpp
   mitsuba_xml_loader.cpp
   mitsuba_xml_object.cpp
   mitsuba_xml_transform.cpp

@@ -283,7 +283,10 @@ class MitsubaSceneMapper {
     const std::string* id = element.attribute("id");
     std::string name = id ? *id : fmt::format("bsdf at {}", element.location.describe());
     while (scene_["materials"].contains(name)) name += "'";
-    if (one_sided && material["type"] != "dielectric") one_sided_materials_.insert(name);
+    // Mitsuba's dielectrics, smooth and rough, refract from both sides without `twosided`.
+    const bool transmissive =
+        material["type"] == "dielectric" || material["type"] == "rough_dielectric";
+    if (one_sided && !transmissive) one_sided_materials_.insert(name);
     scene_["materials"][name] = material;
     origins_.emplace_back(json_child_path("materials", name), &element);
     material_names_.emplace(&element, name);

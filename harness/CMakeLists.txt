@@ -10,6 +10,7 @@ add_library(gibench_harness STATIC
   child_process.cpp
   cli_spelling.cpp
   closed_form_reference.cpp
+  export_command.cpp
   gate_aggregate.cpp
   gate_baseline_comparison.cpp
   gate_consistency.cpp

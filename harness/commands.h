@@ -63,6 +63,12 @@ int algorithms_command(bool as_json, bool as_markdown);
 // `gibench scenes [DIR] [--json]`
 int scenes_command(const std::filesystem::path& folder, bool as_json);
 
+// `gibench export --format mitsuba SCENE -o FILE.xml`: the scene as Mitsuba 3 XML with its
+// meshes in FILE-meshes/ (docs/scene-format.md, "Exporting to Mitsuba 3"). A scene Mitsuba
+// cannot render the same is refused (exit 2) before anything is written.
+int export_command(const std::filesystem::path& scene_file, const std::string& format,
+                   const std::filesystem::path& out);
+
 // `gibench check`: the statistical gates of a check suite (docs/check.md). Exit code 1 when
 // a gate fails (with --update-baselines: when the baselines were not written).
 int check_command(const std::filesystem::path& suite_file, const CheckOptions& options);

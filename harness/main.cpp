@@ -244,6 +244,15 @@ int main(int argc, char** argv) {
   scenes->add_option("dir", scenes_dir, "Folder of scene files");
   scenes->add_flag("--json", as_json, "Print JSON");
 
+  // export
+  std::string export_scene, export_format, export_out;
+  CLI::App* export_app =
+      app.add_subcommand("export", "Write a scene in another renderer's format (Mitsuba 3 XML)");
+  export_app->add_option("scene", export_scene, "Scene file (JSON or Mitsuba XML)")->required();
+  export_app->add_option("--format", export_format, "Output format: mitsuba")->required();
+  // Overwrites an existing file, as `gibench render` does, and says so.
+  export_app->add_option("-o,--out,--output", export_out, "Output file (FILE.xml)")->required();
+
   // check
   std::string check_suite_text = (shipped_scenes_folder() / "check" / "default.json").string();
   std::string check_out = "out/check", check_store_text;
@@ -410,6 +419,7 @@ int main(int argc, char** argv) {
       stress_options.scenes_folder = shipped_scenes_folder();
       return stress_command(stress_options);
     }
+    if (*export_app) return export_command(export_scene, export_format, export_out);
     if (*algorithms) return algorithms_command(as_json, as_markdown);
     if (*scenes) return scenes_command(scenes_dir, as_json);
   } catch (const Interrupted&) {

@@ -18,6 +18,7 @@ gibench_add_test(test_sampling statistical test_sampling.cpp)
 gibench_add_test(test_statistics unit test_statistics.cpp)
 gibench_add_test(test_scene_loader unit test_scene_loader.cpp)
 gibench_add_test(test_mitsuba_xml unit test_mitsuba_xml.cpp)
+gibench_add_test(test_mitsuba_xml_export unit test_mitsuba_xml_export.cpp)
 gibench_add_test(test_camera unit test_camera.cpp)
 gibench_add_test(test_intersection unit test_intersection.cpp)
 gibench_add_test(test_bsdf statistical test_bsdf.cpp)
@@ -100,6 +101,11 @@ gibench_add_test(test_torus unit test_torus.cpp)
 add_test(NAME stress COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/stress_test.sh $<TARGET_FILE:gibench>
          ${CMAKE_CURRENT_SOURCE_DIR}/stress_expected.txt)
 set_tests_properties(stress PROPERTIES TIMEOUT 600 LABELS cli)
+
+# `gibench export`: the Mitsuba XML it writes, read back, and its refusals.
+add_test(NAME export_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/export_cli_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(export_cli PROPERTIES TIMEOUT 300 LABELS cli)
 
 # Bad input for every command: exit 2, a message naming the input, nothing written.
 add_test(NAME cli_bad_input COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_bad_input_test.sh
