@@ -4,16 +4,19 @@
 // deterministic path-traced image; every obstacle is refused with a message naming it and
 // leaves no file behind.
 //
-// Mutations tried by hand (each made a test here fail, and was reverted):
+// Mutations tried by hand (each made the tests named fail, and was reverted):
 // - local +x = w × v in the camera's to_world instead of v × w (the handedness of Mitsuba's
-//   camera frame): the importer refuses the mirrored camera, every RoundTrip case fails;
-// - no `twosided` wrapper around diffuse materials: RoundTrip fails on the importer's
-//   "one-sided BSDFs" warning (Mitsuba would render back faces black);
-// - no face_normals on meshes without normals: RoundTrip fails (smooth normals read back);
-// - triangles written as (x, z, y): RoundTrip fails on the triangles and, for the Cornell
-//   box, on the image (the light faces away);
-// - fov computed from the half width instead of the half height: RoundTrip fails on the
-//   window of caustic-point and glossy-plates (non-square images).
+//   camera frame): the camera reads back upside down, every RoundTrip case fails;
+// - no `twosided` wrapper around diffuse, mirror and rough conductor: every RoundTrip case
+//   fails on the importer's "one-sided BSDFs" warning (Mitsuba renders back faces black);
+// - no face_normals on meshes without normals: every RoundTrip case fails (smooth normals
+//   read back);
+// - triangles written as (x, z, y): every RoundTrip case fails on the triangles;
+// - fov from the half width instead of the half height: RoundTrip fails on the window of
+//   caustic-point and glossy-plates (non-square images), and so does
+//   MaterialsLightsAndBackgroundRoundTrip;
+// - the importer counting roughdielectric as one-sided again:
+//   MaterialsLightsAndBackgroundRoundTrip fails on its warning.
 #include <gtest/gtest.h>
 
 #include <cmath>
