@@ -75,6 +75,8 @@ include(GNUInstallDirs)
 install(TARGETS gibench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY scenes DESTINATION ${CMAKE_INSTALL_DATADIR}/gibench)
 install(DIRECTORY tests/baselines DESTINATION ${CMAKE_INSTALL_DATADIR}/gibench/tests)
+# The driver of the peer renderer mitsuba:path (harness/mitsuba_peer.h).
+install(FILES scripts/mitsuba_render.py DESTINATION ${CMAKE_INSTALL_DATADIR}/gibench/scripts)
 install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
 install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 

@@ -24,10 +24,13 @@ add_library(gibench_harness STATIC
   matrix_derived.cpp
   matrix_ranking.cpp
   matrix_runner.cpp
+  mitsuba_peer.cpp
   pin_commands.cpp
   pin_maker.cpp
   pin_verification.cpp
   pinned_reference.cpp
+  peer_cell.cpp
+  peer_renderer.cpp
   progress_meter.cpp
   reference_command.cpp
   reference_config.cpp

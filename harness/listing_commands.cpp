@@ -7,6 +7,7 @@
 #include "common/scene_loader.h"
 #include "harness/algorithm_docs.h"
 #include "harness/commands.h"
+#include "harness/peer_renderer.h"
 
 namespace gibench {
 
@@ -18,22 +19,35 @@ int algorithms_command(bool as_json, bool as_markdown) {
     std::printf("%s", all_settings_tables_markdown().c_str());
     return 0;
   }
-  json all = json::array();
-  for (const AlgorithmEntry& entry : algorithm_table()) {
-    const AlgorithmInfo info = entry.info();
+  auto settings_json = [](const std::vector<SettingSpec>& specs) {
     json settings = json::array();
-    for (const SettingSpec& s : info.settings)
+    for (const SettingSpec& s : specs)
       settings.push_back({{"name", s.name},
                           {"default", s.default_value},
                           {"range", s.describe_range()},
                           {"description", s.description}});
+    return settings;
+  };
+  json all = json::array();
+  for (const AlgorithmEntry& entry : algorithm_table()) {
+    const AlgorithmInfo info = entry.info();
     all.push_back({{"name", info.name},
                    {"description", info.description},
+                   {"peer", false},
                    {"supported_features", info.supported.names()},
                    {"pass_unit", info.pass_unit},
                    {"pass_is_sample_per_pixel", info.pass_is_sample_per_pixel},
-                   {"settings", settings}});
+                   {"settings", settings_json(info.settings)}});
   }
+  // Peer renderers (harness/peer_renderer.h) run in matrices only, beside the algorithms.
+  for (const PeerRendererInfo& peer : peer_renderer_table())
+    all.push_back({{"name", peer.name},
+                   {"description", peer.description + "; matrix configurations only"},
+                   {"peer", true},
+                   {"supported_features", peer.supported.names()},
+                   {"pass_unit", peer.pass_unit},
+                   {"pass_is_sample_per_pixel", true},
+                   {"settings", settings_json(peer.settings)}});
   if (as_json) {
     std::printf("%s\n", all.dump(2).c_str());
     return 0;

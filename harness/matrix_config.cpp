@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <set>
 
 #include "algorithms/registry.h"
 #include "common/input_error.h"
 #include "common/json_reader.h"
+#include "harness/peer_renderer.h"
 #include "harness/reference_config.h"
 
 namespace gibench {
@@ -70,21 +72,33 @@ MatrixConfig parse_matrix_config(const json& root, const std::string& file,
       AlgorithmVariant v;
       const JsonValue name = variant.required("name", "an algorithm name");
       v.algorithm = name.as_nonempty_string();
-      const AlgorithmEntry* entry = nullptr;
+      // An algorithm, or a peer renderer ("mitsuba:path", harness/peer_renderer.h).
+      std::string owner;
+      std::vector<SettingSpec> specs;
       try {
-        entry = &find_algorithm(v.algorithm);
+        if (names_peer_renderer(v.algorithm)) {
+          const PeerRendererInfo& peer = find_peer_renderer(v.algorithm);
+          owner = peer.name;
+          specs = peer.settings;
+        } else {
+          const AlgorithmInfo info = find_algorithm(v.algorithm).info();
+          owner = info.name;
+          specs = info.settings;
+        }
       } catch (const InputError& e) {
         name.fail(e.detail());
       }
-      v.label = variant.get_string_or("label", v.algorithm);
+      // A peer's name holds a colon, which a label (a folder name's part) may not.
+      std::string default_label = v.algorithm;
+      std::replace(default_label.begin(), default_label.end(), ':', '-');
+      v.label = variant.get_string_or("label", default_label);
       if (!is_safe_label(v.label))
         variant.required("label").fail("labels may hold letters, digits, '-', '_' and '.' only");
       if (!labels.insert(v.label).second)
         item.fail("label '" + v.label + "' is used twice; give each variant its own label");
       if (auto settings = variant.optional("settings")) {
-        const AlgorithmInfo info = entry->info();
         // Validated now, so a misspelled setting stops the matrix before it starts.
-        Settings::resolve_json(info.settings, settings->json(), info.name, file, settings->path());
+        Settings::resolve_json(specs, settings->json(), owner, file, settings->path());
         v.settings = settings->json();
       }
       variant.finish();
@@ -182,6 +196,15 @@ MatrixConfig default_matrix_config(const fs::path& scenes_folder) {
       {"reference", {{"pinned", "references"}}},
       {"target_rel_mse", 1e-2}};
   return parse_matrix_config(config, "(embedded default matrix)", scenes_folder);
+}
+
+bool AlgorithmVariant::is_peer() const {
+  return names_peer_renderer(algorithm);
+}
+
+FeatureSet AlgorithmVariant::supported_features() const {
+  return is_peer() ? find_peer_renderer(algorithm).supported
+                   : find_algorithm(algorithm).info().supported;
 }
 
 std::vector<CellSpec> enumerate_cells(const MatrixConfig& config) {

@@ -8,14 +8,21 @@
 #include <string>
 #include <vector>
 
+#include "common/features.h"
 #include "harness/budget.h"
 
 namespace gibench {
 
 struct AlgorithmVariant {
-  std::string algorithm;  // registry name
-  std::string label;      // unique in the matrix; the algorithm name by default
+  // A registry name, or a peer renderer's "<renderer>:<integrator>" (harness/peer_renderer.h).
+  std::string algorithm;
+  // Unique in the matrix; the algorithm name by default (a peer's with '-' for ':').
+  std::string label;
   nlohmann::json settings = nlohmann::json::object();  // as given (validated)
+
+  bool is_peer() const;
+  // What the algorithm or peer declares it can model.
+  FeatureSet supported_features() const;
 };
 
 struct MatrixConfig {

@@ -27,6 +27,8 @@
 #include "harness/interrupt.h"
 #include "harness/matrix_bias_variance.h"
 #include "harness/matrix_derived.h"
+#include "harness/peer_cell.h"
+#include "harness/peer_renderer.h"
 #include "harness/progress_meter.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
@@ -152,8 +154,7 @@ class MatrixRun {
         const FeatureSet required = required_features(*slot->scene);
         bool any_applicable = false;
         for (const AlgorithmVariant& variant : config_.variants)
-          any_applicable |=
-              required.missing_from(find_algorithm(variant.algorithm).info().supported).empty();
+          any_applicable |= required.missing_from(variant.supported_features()).empty();
         if (any_applicable) look_up_reference(reference_request(cell.scene), options_.store);
       } catch (const InputError& e) {
         throw InputError(e.file(), e.where(), e.detail() + named_by);
@@ -249,23 +250,132 @@ class MatrixRun {
   // The record of a cell that has nothing to render: not applicable (the algorithm cannot
   // model the scene) or failed for want of a reference. Nothing when the cell renders.
   std::optional<json> record_without_render(const CellSpec& cell) {
-    const AlgorithmInfo info = find_algorithm(config_.variants[cell.variant].algorithm).info();
+    const AlgorithmVariant& variant = config_.variants[cell.variant];
     const SceneContext& context = *scenes_.at(cell.scene);
-    const FeatureSet missing = required_features(*context.scene).missing_from(info.supported);
+    const FeatureSet missing =
+        required_features(*context.scene).missing_from(variant.supported_features());
     if (!missing.empty()) {
       json out = cell_header(cell);
       out["status"] = "not_applicable";
       out["missing_features"] = missing.names();
-      out["reason"] = "'" + info.name + "' cannot model " + join_feature_names(missing);
+      out["reason"] = "'" + variant.algorithm + "' cannot model " + join_feature_names(missing);
       return out;
+    }
+    // A peer models a feature only as far as the scene can be handed to it exactly.
+    if (variant.is_peer()) {
+      const std::vector<std::string> obstacles =
+          peer_obstacles(find_peer_renderer(variant.algorithm), *context.scene);
+      if (!obstacles.empty()) {
+        json out = cell_header(cell);
+        out["status"] = "not_applicable";
+        out["missing_features"] = json::array();
+        std::string reason = "'" + variant.algorithm + "' cannot be given this scene exactly:";
+        for (const std::string& obstacle : obstacles) reason += " " + obstacle;
+        out["reason"] = reason;
+        return out;
+      }
     }
     if (!reference(cell.scene))
       return failed_record(cell, "no reference: " + context.reference_error);
     return std::nullopt;
   }
 
+  // The cell's "reference" object: which reference its metrics are against.
+  static json reference_record(const Reference& reference, double noise_floor) {
+    return {// Absolute, so `gibench report` finds it from any working directory.
+            {"folder", fs::absolute(reference.folder).string()},
+            {"key", reference.provenance.value("key", "")},
+            {"origin", reference_origin_name(reference.origin)},
+            {"algorithm", reference.provenance["algorithm"].value("name", "")},
+            {"samples_per_pixel", reference.provenance.value("passes", json(nullptr))},
+            {"noise_mean_relative_standard_error",
+             reference.provenance.value("noise_mean_relative_standard_error", json(nullptr))},
+            {"noise_floor_rel_mse", noise_floor}};
+  }
+
+  static double noise_floor_of(const Reference& reference) {
+    return std::pow(reference.provenance.value("noise_mean_relative_standard_error", 0.0), 2.0);
+  }
+
+  // A peer renderer's cell (harness/peer_cell.h): the same record as an algorithm's, its
+  // passes the peer's samples per pixel, one checkpoint after each of its renders, and the
+  // peer's own account under "peer".
+  json run_peer_cell_record(const CellSpec& cell) {
+    const AlgorithmVariant& variant = config_.variants[cell.variant];
+    const PeerRendererInfo& peer = find_peer_renderer(variant.algorithm);
+    const Budget& budget = config_.budgets[cell.budget];
+    json out = cell_header(cell);
+    const SceneContext& context = *scenes_.at(cell.scene);
+    const Reference& reference = *this->reference(cell.scene);
+    try {
+      const Settings settings =
+          Settings::resolve_json(peer.settings, variant.settings, peer.name, "matrix", "settings");
+      out["settings"] = settings.to_json();
+      const fs::path folder = options_.out / "cells" / cell.id;
+      const PeerCellRun run = gibench::run_peer_cell(peer, settings, *context.scene, budget,
+                                                     cell.seed, options_.threads, folder);
+      const double noise_floor = noise_floor_of(reference);
+      const Stopwatch stopwatch;
+      json checkpoints = json::array();
+      std::vector<BudgetCheckpoint> curve;
+      for (const PeerCheckpoint& point : run.checkpoints) {
+        const ImageMetrics m = compute_metrics(point.mean, reference.mean);
+        const json metrics = metrics_json(m);
+        checkpoints.push_back(
+            {{"passes", point.samples_per_pixel},
+             {"render_seconds", point.render_seconds},
+             {"total_seconds", point.render_seconds},
+             {"metrics", metrics},
+             {"below_reference_noise_floor", within_reference_noise(m.rel_mse, noise_floor)},
+             {"nonfinite_samples", point.nonfinite_values}});
+        curve.push_back(
+            {static_cast<double>(point.samples_per_pixel), point.render_seconds, metrics});
+      }
+      const PeerCheckpoint& last = run.checkpoints.back();
+      out["threads"] = run.threads;
+      // Mitsuba's scene load is not part of its cost (docs/peers.md): it is recorded apart.
+      out["prepare_seconds"] = 0.0;
+      out["render_seconds"] = last.render_seconds;
+      out["cost_seconds"] = last.render_seconds;
+      out["harness_seconds"] = run.export_seconds + stopwatch.seconds();
+      out["passes"] = last.samples_per_pixel;
+      out["advance_calls"] = run.checkpoints.size();
+      out["pass_unit"] = peer.pass_unit;
+      out["pass_is_sample_per_pixel"] = true;
+      out["stats"] = json::object();
+      out["peer"] = run.record;
+      out["process_peak_rss_bytes"] = peak_rss_bytes();
+      out["nonfinite_samples"] = last.nonfinite_values;
+      out["checkpoints"] = checkpoints;
+      out["final_metrics"] = checkpoints.back()["metrics"];
+      // Before the budget's outcome, which may throw: a failed cell with checkpoints still
+      // names its reference (the report reads both).
+      out["reference"] = reference_record(reference, noise_floor);
+      const auto [outcome, at_budget] = budget_outcome(budget, curve);
+      out["budget_outcome"] = outcome;
+      out["at_budget"] = at_budget;
+      write_exr(folder / "image.exr", run.film);
+      write_png(folder / "image.png", run.film);
+      out["images"] = {{"exr", "cells/" + cell.id + "/image.exr"},
+                       {"png", "cells/" + cell.id + "/image.png"}};
+      if (last.nonfinite_values > 0)
+        return failed_with(out, fmt::format("{} NaN/Inf pixel values", last.nonfinite_values));
+      out["status"] = "ok";
+      return out;
+    } catch (const std::exception& e) {
+      return failed_with(out, e.what());
+    }
+  }
+
+  static json failed_with(json out, const std::string& reason) {
+    out["status"] = "failed";
+    out["reason"] = reason;
+    return out;
+  }
+
   json run_cell(const CellSpec& cell) {
     if (std::optional<json> record = record_without_render(cell)) return *record;
+    if (config_.variants[cell.variant].is_peer()) return run_peer_cell_record(cell);
     const AlgorithmVariant& variant = config_.variants[cell.variant];
     const Budget& budget = config_.budgets[cell.budget];
     json out = cell_header(cell);
@@ -288,8 +398,7 @@ class MatrixRun {
       out["threads"] = session.threads();
       session.prepare(settings, cell.seed);
 
-      const double noise_floor =
-          std::pow(reference->provenance.value("noise_mean_relative_standard_error", 0.0), 2.0);
+      const double noise_floor = noise_floor_of(*reference);
       json checkpoints = json::array();
       std::vector<BudgetCheckpoint> curve;
       double harness_seconds = 0.0;
@@ -327,19 +436,12 @@ class MatrixRun {
       out["nonfinite_samples"] = nonfinite;
       out["checkpoints"] = checkpoints;
       out["final_metrics"] = checkpoints.back()["metrics"];
+      // Before the budget's outcome, which may throw: a failed cell with checkpoints still
+      // names its reference (the report reads both).
+      out["reference"] = reference_record(*reference, noise_floor);
       const auto [outcome, at_budget] = budget_outcome(budget, curve);
       out["budget_outcome"] = outcome;
       out["at_budget"] = at_budget;
-      out["reference"] = {
-          // Absolute, so `gibench report` finds it from any working directory.
-          {"folder", fs::absolute(reference->folder).string()},
-          {"key", reference->provenance.value("key", "")},
-          {"origin", reference_origin_name(reference->origin)},
-          {"algorithm", reference->provenance["algorithm"].value("name", "")},
-          {"samples_per_pixel", reference->provenance.value("passes", json(nullptr))},
-          {"noise_mean_relative_standard_error",
-           reference->provenance.value("noise_mean_relative_standard_error", json(nullptr))},
-          {"noise_floor_rel_mse", noise_floor}};
 
       const fs::path folder = options_.out / "cells" / cell.id;
       write_exr(folder / "image.exr", session.film());

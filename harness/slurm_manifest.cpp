@@ -4,7 +4,6 @@
 
 #include <set>
 
-#include "algorithms/registry.h"
 #include "harness/matrix_runner.h"
 #include "harness/reference_store.h"
 #include "harness/render_job.h"
@@ -77,8 +76,8 @@ bool scene_needs_reference(const MatrixConfig& config, size_t scene,
   }
   for (const CellSpec& cell : cells) {
     if (cell.scene != scene) continue;
-    const AlgorithmInfo info = find_algorithm(config.variants[cell.variant].algorithm).info();
-    if (required->missing_from(info.supported).empty()) return true;
+    if (required->missing_from(config.variants[cell.variant].supported_features()).empty())
+      return true;
   }
   return false;
 }

@@ -9,23 +9,19 @@
 #   scripts/bench-peer.sh [--variant llvm_ad_rgb|scalar_rgb] [--spp N] [--runs K]
 #                         [--resolution N] [--max-bounces B] [--out DIR]
 #
-# Installs what it needs on first use: Debian's libllvm19 (Dr.Jit's LLVM back end, found
-# through DRJIT_LIBLLVM_PATH) and Mitsuba 3 from PyPI in a virtual environment
-# (.venv-mitsuba, or $GIBENCH_MITSUBA_VENV). Builds gibench in Release first.
+# Installs what it needs on first use (`scripts/setup.sh --mitsuba`: Debian's libllvm19,
+# Dr.Jit's LLVM back end, found through DRJIT_LIBLLVM_PATH, and Mitsuba 3 from PyPI in the
+# virtual environment .venv-mitsuba, or $GIBENCH_MITSUBA_VENV when set). Builds gibench in
+# Release first.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-venv=${GIBENCH_MITSUBA_VENV:-.venv-mitsuba}
 llvm=/usr/lib/x86_64-linux-gnu/libLLVM.so.19.1
-
-if [ ! -e "$llvm" ]; then
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd=sudo
-  $sudo_cmd apt-get install -y --no-install-recommends libllvm19
-fi
-if [ ! -x "$venv/bin/python" ]; then
-  python3 -m venv "$venv"
-  "$venv/bin/pip" install --quiet mitsuba numpy
+if [ -n "${GIBENCH_MITSUBA_VENV:-}" ]; then
+  venv=$GIBENCH_MITSUBA_VENV
+else
+  bash scripts/setup.sh --mitsuba
+  venv=.venv-mitsuba
 fi
 if [ ! -x build/gibench ]; then
   cmake --preset release

@@ -18,6 +18,9 @@ cd "$(dirname "$0")/.."
 bash scripts/build.sh
 bash scripts/check-format.sh
 
+echo "== Mitsuba 3 for the peer renderer's test (scripts/setup.sh --mitsuba, docs/peers.md)"
+bash scripts/setup.sh --mitsuba
+
 echo "== tests (Release)"
 (cd build && ctest --output-on-failure --timeout 900 -j "$(nproc)" -LE slurm)
 

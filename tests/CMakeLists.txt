@@ -38,6 +38,10 @@ set_tests_properties(install PROPERTIES TIMEOUT 300 LABELS cli)
 add_test(NAME json_schemas COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/json_schemas_test.sh
          $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
 set_tests_properties(json_schemas PROPERTIES TIMEOUT 300 LABELS cli)
+# A matrix mixing gibench's algorithms with the peer renderer mitsuba:path (docs/peers.md).
+add_test(NAME peer_matrix COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/peer_matrix_test.sh
+         $<TARGET_FILE:gibench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(peer_matrix PROPERTIES TIMEOUT 300 LABELS peer)
 add_test(NAME cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:gibench>
          ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli PROPERTIES TIMEOUT 300 LABELS cli)
@@ -54,6 +58,9 @@ gibench_add_test(test_bdpt statistical test_bdpt.cpp)
 target_link_libraries(test_bdpt PRIVATE gibench_harness)
 gibench_add_test(test_matrix unit test_matrix.cpp)
 target_link_libraries(test_matrix PRIVATE gibench_harness)
+# Needs Mitsuba 3 in .venv-mitsuba (`scripts/setup.sh --mitsuba`, which scripts/test.sh runs).
+gibench_add_test(test_mitsuba_peer peer test_mitsuba_peer.cpp)
+target_link_libraries(test_mitsuba_peer PRIVATE gibench_harness)
 gibench_add_test(test_cell_watchdog unit test_cell_watchdog.cpp)
 target_link_libraries(test_cell_watchdog PRIVATE gibench_harness)
 gibench_add_test(test_time_budget unit test_time_budget.cpp)

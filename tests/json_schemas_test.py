@@ -25,7 +25,9 @@ def errors(schema, document):
 
 
 def main():
-    schema_dir, results_file, stress_file, check_file = sys.argv[1:5]
+    # The stress and check outputs are optional: a matrix's alone can be checked.
+    schema_dir, results_file = sys.argv[1:3]
+    stress_file, check_file = (sys.argv[3:5] + [None, None])[:2]
     schemas = {name: load(os.path.join(schema_dir, name + ".schema.json"))
                for name in ("results", "cell", "stress", "check")}
     for schema in schemas.values():
@@ -50,10 +52,12 @@ def main():
         expect_valid("cell", cell, f"{results_file} cell {cell.get('id')}")
     for cell_file in cell_files:
         expect_valid("cell", load(cell_file), cell_file)
-    stress = load(stress_file)
-    expect_valid("stress", stress, stress_file)
-    check = load(check_file)
-    expect_valid("check", check, check_file)
+    if stress_file:
+        stress = load(stress_file)
+        expect_valid("stress", stress, stress_file)
+    if check_file:
+        check = load(check_file)
+        expect_valid("check", check, check_file)
 
     # Broken copies: each must be rejected.
     broken = copy.deepcopy(results)
@@ -69,23 +73,31 @@ def main():
         cell = copy.deepcopy(ok_cells[0])
         cell["nonfinite_samples"] = 3
         expect_invalid("cell", cell, "an ok cell with NaN/Inf samples")
+    peer_cells = [c for c in ok_cells if "peer" in c]
+    if peer_cells:
+        cell = copy.deepcopy(peer_cells[0])
+        del cell["peer"]["version"]
+        expect_invalid("cell", cell, "a peer's cell without the peer's version")
     cell = {k: v for k, v in results["cells"][0].items()}
     cell["status"] = "broken"
     expect_invalid("cell", cell, "a cell with an unknown status")
-    broken = copy.deepcopy(stress)
-    broken["cases"][0]["figure"] = "high"
-    expect_invalid("stress", broken, "a stress row whose figure is text")
-    broken = copy.deepcopy(check)
-    del broken["cases"][0]["gates"][0]["passed"]
-    expect_invalid("check", broken, "a gate without its verdict")
+    if stress_file:
+        broken = copy.deepcopy(stress)
+        broken["cases"][0]["figure"] = "high"
+        expect_invalid("stress", broken, "a stress row whose figure is text")
+    if check_file:
+        broken = copy.deepcopy(check)
+        del broken["cases"][0]["gates"][0]["passed"]
+        expect_invalid("check", broken, "a gate without its verdict")
 
     if failures:
         print("\n".join("FAIL: " + f for f in failures[:10]))
         if len(failures) > 10:
             print(f"... and {len(failures) - 10} more")
         return 1
-    print(f"json schemas: results, {len(cell_files)} cell records, stress and check match; "
-          "every broken copy is rejected")
+    others = " and ".join(n for n, f in (("stress", stress_file), ("check", check_file)) if f)
+    print(f"json schemas: results, {len(cell_files)} cell records"
+          f"{', ' + others if others else ''} match; every broken copy is rejected")
     return 0
 
 
