@@ -107,6 +107,10 @@ ReportCell read_cell(const JsonValue& value) {
       reference.get_double_or("noise_floor_rel_mse", 0.0, Range::at_least(0));
   if (const auto images = o.optional("images"))
     cell.exr = images->as_object().get_string_or("exr", "");
+  if (const auto peer = o.optional("peer")) {
+    peer->as_object();
+    cell.peer = peer->json();
+  }
   return cell;
 }
 

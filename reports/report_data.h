@@ -42,6 +42,8 @@ struct ReportCell {
   std::string exr;               // relative to the output folder; empty when none
   std::string reference_folder;
   double noise_floor_rel_mse = 0.0;
+  // A peer renderer's account of the cell (docs/peers.md): null for gibench's algorithms.
+  nlohmann::json peer;
 };
 
 struct ReportBudget {

@@ -217,7 +217,8 @@ std::string render_report_html(const ReportData& data, const std::vector<SceneIm
       "(or Shift + drag), Esc removes the crop. Drag to pan, wheel to zoom, hover for the "
       "pixel's values (docs/report.md, \"Image viewer\").</p></header>";
   out += robustness_banner(data, info.stress_docs_href);
-  out += "<section id=\"summary\"><h2>Summary</h2>" + summary_tables(data) + "</section>";
+  out += "<section id=\"summary\"><h2>Summary</h2>" + summary_tables(data) + peer_table(data) +
+         "</section>";
   for (size_t s = 0; s < data.scenes.size(); ++s) out += scene_section(data, s, page["scenes"][s]);
   out += robustness_section(data);
   out += "<section id=\"machine\"><h2>Machine and code version</h2>" + machine_table(data) +

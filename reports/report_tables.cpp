@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "reports/html_escape.h"
 #include "reports/table_cells.h"
@@ -187,6 +188,45 @@ std::string reference_table(const ReportData& data, size_t scene_index) {
              "The reference every cell of this scene was measured against, as its "
              "provenance.json records it; its noise floor is the square of its mean "
              "relative standard error.");
+}
+
+std::string peer_table(const ReportData& data) {
+  struct PeerRow {
+    json first;
+    size_t cells = 0;
+    double load = 0.0, warmup = 0.0;
+  };
+  std::map<std::string, PeerRow> rows;  // by label
+  for (const ReportCell& cell : data.cells) {
+    if (!cell.peer.is_object()) continue;
+    PeerRow& row = rows[cell.label];
+    if (row.cells == 0) row.first = cell.peer;
+    ++row.cells;
+    row.load += json_number(cell.peer, "load_seconds");
+    row.warmup += json_number(cell.peer, "warmup_seconds");
+  }
+  if (rows.empty()) return "";
+  std::string body;
+  for (const auto& [label, row] : rows) {
+    const json& p = row.first;
+    const double n = static_cast<double>(row.cells);
+    body += "<tr>" + text_cell(label) + text_cell(json_text(p.value("name", json()))) +
+            text_cell(json_text(p.value("version", json())) + " (Dr.Jit " +
+                      json_text(p.value("drjit_version", json())) + ")") +
+            text_cell(json_text(p.value("variant", json()))) +
+            number_cell(format_seconds(row.load / n)) +
+            number_cell(format_seconds(row.warmup / n)) + "</tr>";
+  }
+  return "<table class=\"peers\"><caption>Peer renderers</caption>" +
+         header_row({"variant", "peer", "version", "Mitsuba variant", "mean scene load",
+                     "mean warm-up render"}) +
+         body + "</table>" +
+         rule_line(
+             "Another renderer on the same exported scene, budgets and references "
+             "(docs/peers.md). Its cost is its renders alone: its scene load and one "
+             "warm-up render (kernel compilation) come before its clock and are shown here, "
+             "whereas gibench's algorithms include their prepare. Its film holds only "
+             "means, so its per-pixel variance is not estimated.");
 }
 
 std::string machine_table(const ReportData& data) {

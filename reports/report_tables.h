@@ -32,5 +32,8 @@ std::string reference_table(const ReportData& data, size_t scene);
 std::string summary_tables(const ReportData& data);
 // Machine context and code version.
 std::string machine_table(const ReportData& data);
+// The peer renderers among the variants (docs/peers.md): who they are and what their times
+// hold and leave out; empty when the matrix has none.
+std::string peer_table(const ReportData& data);
 
 }  // namespace gibench

@@ -49,6 +49,7 @@ python3 "$source_dir/tests/json_schemas_test.py" "$source_dir/docs/schemas" "$wo
 "$gibench" report "$work/peers" -o "$work/report.html" >/dev/null 2>&1 ||
   fail "the report of a matrix with a peer failed"
 grep -q "mitsuba-path" "$work/report.html" || fail "the report does not show mitsuba-path"
+grep -q "<table class=\"peers\">" "$work/report.html" || fail "the report has no peer table"
 
 # An unknown peer: refused with its name and the peers there are, nothing written.
 matrix unknown '[{"name": "path"}, {"name": "mitsuba:bdpt"}]'
