@@ -8,9 +8,9 @@
 # new code paths: the committed-pin verification, the CheckFaults cases and the statistical
 # BDPT and MLT comparisons, which render thousands of samples through code the other tests
 # reach, at 4-5x the Release time), then a
-# 30-second libFuzzer smoke run of three input readers (scripts/fuzz.sh; the fourth, the
-# matrix configuration, needs the whole algorithm library built instrumented and runs in
-# `scripts/fuzz.sh --long`). After the Release suite, the distributed matrix runs against a real
+# 40-second libFuzzer smoke run of five input readers (scripts/fuzz.sh: the scene, OBJ, PLY,
+# Mitsuba XML and results readers; the sixth, the matrix configuration, needs the whole
+# algorithm library built instrumented and runs in `scripts/fuzz.sh --long`). After the Release suite, the distributed matrix runs against a real
 # single-node Slurm started on this machine (tests/slurm_test.sh, about 45 s;
 # scripts/setup.sh --slurm installs Slurm and munge).
 set -euo pipefail
@@ -41,5 +41,6 @@ export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE 'slurm|faults|statistical_power' \
   -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.Converges')
 
-echo "== fuzz smoke run (three input readers, 30 s in all)"
-bash scripts/fuzz.sh --target scene_loader --target obj_mesh --target results 30
+echo "== fuzz smoke run (five input readers, 40 s in all)"
+bash scripts/fuzz.sh --target scene_loader --target obj_mesh --target results \
+  --target ply_mesh --target mitsuba_xml 40
