@@ -94,7 +94,13 @@ class MitsubaSceneMapper {
         sensor = &child;
         map_sensor(child);
       } else if (tag == "shape") {
-        map_shape(child);
+        MitsubaObject probe(child, ids_);
+        if (probe.type() == "shapegroup")
+          map_shapegroup(child);
+        else if (probe.type() == "instance")
+          map_instance(child);
+        else
+          map_shape(child);
       } else if (tag == "bsdf") {
         material_for(child);  // validated and defined even if no shape uses it
       } else if (tag == "emitter") {
@@ -422,6 +428,61 @@ class MitsubaSceneMapper {
   // --- shapes --------------------------------------------------------------------------
 
   void map_shape(const XmlElement& element) {
+    origins_.emplace_back(json_index_path("shapes", scene_["shapes"].size()), &element);
+    scene_["shapes"].push_back(shape_json(element, /*in_group=*/false));
+  }
+
+  // A shapegroup (Mitsuba's instancing prototype): its shapes, in its own object space,
+  // become a gibench prototype named by its id. A group is only drawn through instances.
+  void map_shapegroup(const XmlElement& element) {
+    MitsubaObject g(element, ids_);
+    const std::string* id = element.attribute("id");
+    if (!id) g.fail("a shapegroup needs an id, by which <shape type=\"instance\"> refers to it");
+    const auto shapes = g.plugins("shape");
+    if (shapes.empty()) g.fail("a shapegroup needs at least one <shape>");
+    if (!scene_.contains("prototypes")) scene_["prototypes"] = json::object();
+    const std::string path = json_child_path("prototypes", *id);
+    origins_.emplace_back(path, &element);
+    json prototype_shapes = json::array();
+    for (const MitsubaChildPlugin& shape : shapes) {
+      MitsubaObject probe(*shape.element, ids_);
+      if (probe.type() == "shapegroup" || probe.type() == "instance")
+        shape.use->location.fail(
+            "a shapegroup holds geometric shapes only: gibench has one level of instancing");
+      origins_.emplace_back(json_index_path(path + ".shapes", prototype_shapes.size()),
+                            shape.element);
+      prototype_shapes.push_back(shape_json(*shape.element, /*in_group=*/true));
+    }
+    g.finish();
+    scene_["prototypes"][*id] = {{"shapes", std::move(prototype_shapes)}};
+    group_elements_.emplace(&element, *id);
+  }
+
+  // An instance places a shapegroup with its to_world (a `matrix` op of the JSON format).
+  void map_instance(const XmlElement& element) {
+    MitsubaObject s(element, ids_);
+    const auto groups = s.plugins("shape");
+    if (groups.size() != 1)
+      s.fail("an instance refers to exactly one shapegroup: <ref id=\"...\"/>");
+    const auto group = group_elements_.find(groups[0].element);
+    if (group == group_elements_.end())
+      groups[0].use->location.fail(
+          "an instance must refer to a <shape type=\"shapegroup\"> defined before it");
+    const glm::dmat4 to_world = s.get_transform("to_world").value_or(glm::dmat4(1.0));
+    s.finish();
+    json rows = json::array();
+    for (int r = 0; r < 4; ++r)
+      rows.push_back({to_world[0][r], to_world[1][r], to_world[2][r], to_world[3][r]});
+    origins_.emplace_back(json_index_path("shapes", scene_["shapes"].size()), &element);
+    scene_["shapes"].push_back({{"type", "instance"},
+                                {"prototype", group->second},
+                                {"transform", json::array({{{"matrix", rows}}})}});
+  }
+
+  // One geometric shape as a JSON shape, in world space (or, in a shapegroup, in the
+  // group's object space: Mitsuba applies a grouped shape's to_world before the
+  // instance's).
+  json shape_json(const XmlElement& element, bool in_group) {
     MitsubaObject s(element, ids_);
     const std::string& type = s.type();
     const glm::dmat4 to_world = s.get_transform("to_world").value_or(glm::dmat4(1.0));
@@ -434,6 +495,9 @@ class MitsubaSceneMapper {
     if (one_sided_materials_.count(shape["material"])) ++one_sided_shapes_;
     const auto emitters = s.plugins("emitter");
     if (emitters.size() > 1) emitters[1].use->location.fail("a shape has one <emitter>");
+    if (!emitters.empty() && in_group)
+      emitters[0].use->location.fail(
+          "a shape in a shapegroup cannot emit (Mitsuba refuses emitters in shapegroups)");
     if (!emitters.empty()) {
       MitsubaObject e(*emitters[0].element, ids_);
       if (e.type() != "area") e.fail("a shape's emitter must be 'area' (an emitting surface)");
@@ -483,11 +547,10 @@ class MitsubaSceneMapper {
     } else {
       s.fail(
           "unsupported shape type; supported: 'obj', 'ply', 'rectangle', 'cube', 'sphere', "
-          "'disk'");
+          "'disk', and 'shapegroup' with 'instance' at the top level");
     }
     s.finish();
-    origins_.emplace_back(json_index_path("shapes", scene_["shapes"].size()), &element);
-    scene_["shapes"].push_back(std::move(shape));
+    return shape;
   }
 
   TriangleMesh read_mesh_file(const XmlElement& element, const std::string& filename,
@@ -590,6 +653,7 @@ class MitsubaSceneMapper {
   json scene_;
   std::vector<std::string> warnings_;
   std::vector<std::pair<std::string, const XmlElement*>> origins_;  // JSON path → element
+  std::map<const XmlElement*, std::string> group_elements_;         // shapegroup → prototype name
   std::map<const XmlElement*, std::string> material_names_;
   const XmlElement* background_ = nullptr;
   std::set<std::string> one_sided_materials_;  // diffuse or conductor not in 'twosided'

@@ -40,7 +40,7 @@ assert root.find("sensor/sampler/integer").get("value") == "$spp"
 assert len(root.findall("shape")) == 16
 PY
 
-# Instances become a shapegroup and instances (Mitsuba reads them; gibench's importer does not).
+# Instances become a shapegroup and instances (Mitsuba reads them, and so does gibench).
 run export --format mitsuba "$scenes/torus-instances.json" -o "$work/out/tori.xml"
 check "torus-instances exports" [ "$status" -eq 0 ]
 check "torus-instances has a shapegroup" grep -q 'type="shapegroup"' "$work/out/tori.xml"

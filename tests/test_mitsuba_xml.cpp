@@ -207,6 +207,47 @@ TEST(MitsubaXmlShapes, DiskIsATriangleFan) {
   for (size_t t = 0; t < d.mesh.triangles.size(); ++t) expect_near(face_normal(d, t), {0, 0, 1});
 }
 
+TEST(MitsubaXmlShapes, ShapegroupsPlacedByInstances) {
+  // A group's shapes keep their own to_world (object space); each instance's to_world
+  // places the group; the group itself is not drawn.
+  const Scene s = parse(scene_xml(R"(
+    <shape type="shapegroup" id="pair">
+      <shape type="sphere"><float name="radius" value="0.5"/></shape>
+      <shape type="rectangle"><transform name="to_world"><translate value="0 0 1"/></transform></shape>
+    </shape>
+    <shape type="instance"><ref id="pair"/></shape>
+    <shape type="instance"><ref id="pair"/>
+      <transform name="to_world"><scale value="2"/><translate value="3 0 0"/></transform>
+    </shape>)"));
+  EXPECT_TRUE(s.shapes.empty());
+  ASSERT_EQ(s.prototypes.size(), 1u);
+  EXPECT_EQ(s.prototypes[0].name, "pair");
+  ASSERT_EQ(s.prototypes[0].shapes.size(), 2u);
+  EXPECT_EQ(s.prototypes[0].shapes[0].kind, ShapeKind::Sphere);
+  expect_near(s.prototypes[0].shapes[1].mesh.positions.at(0), {-1, -1, 1});
+  ASSERT_EQ(s.instances.size(), 2u);
+  EXPECT_EQ(s.instances[0].object_to_world, mat4(1.0f));
+  expect_near(vec3(s.instances[1].object_to_world * vec4(1, 0, 0, 1)), {5, 0, 0});
+}
+
+TEST(MitsubaXmlShapes, ShapegroupMistakesAreErrors) {
+  EXPECT_CONTAINS(
+      error_of(scene_xml("\n<shape type=\"shapegroup\"><shape type=\"cube\"/></shape>")),
+      "test.xml: 6:1: <shape type=\"shapegroup\">: a shapegroup needs an id");
+  EXPECT_CONTAINS(error_of(scene_xml(R"(<shape type="shapegroup" id="g"><shape type="cube">
+      <emitter type="area"/></shape></shape>)")),
+                  "a shape in a shapegroup cannot emit");
+  EXPECT_CONTAINS(error_of(scene_xml(R"(<shape type="shapegroup" id="g"><shape type="cube"/></shape>
+      <shape type="shapegroup" id="h"><shape type="instance"><ref id="g"/></shape></shape>)")),
+                  "one level of instancing");
+  EXPECT_CONTAINS(error_of(scene_xml(R"(<bsdf type="diffuse" id="b"/>
+      <shape type="instance"><ref id="b"/></shape>)")),
+                  "exactly one shapegroup");
+  EXPECT_CONTAINS(error_of(scene_xml(R"(<shape type="cube" id="c"/>
+      <shape type="instance"><ref id="c"/></shape>)")),
+                  "must refer to a <shape type=\"shapegroup\">");
+}
+
 TEST(MitsubaXmlShapes, SphereDefaultsAndDefaultMaterial) {
   const Scene s =
       parse(scene_xml(R"(<shape type="sphere"><float name="radius" value="0.5"/></shape>)"));

@@ -97,11 +97,12 @@ void expect_same_material(const Material& a, const Material& b) {
 
 // Shape by shape, with the materials they use (the export writes only used materials, so
 // indices may differ).
-void expect_same_shapes(const Scene& a, const Scene& b) {
-  ASSERT_EQ(a.shapes.size(), b.shapes.size());
-  for (size_t i = 0; i < a.shapes.size(); ++i) {
+void expect_same_shape_list(const Scene& a, const std::vector<Shape>& as, const Scene& b,
+                            const std::vector<Shape>& bs) {
+  ASSERT_EQ(as.size(), bs.size());
+  for (size_t i = 0; i < as.size(); ++i) {
     SCOPED_TRACE("shape " + std::to_string(i));
-    const Shape &s = a.shapes[i], &t = b.shapes[i];
+    const Shape &s = as[i], &t = bs[i];
     ASSERT_EQ(s.kind, t.kind);
     expect_same_material(a.materials[s.material], b.materials[t.material]);
     EXPECT_EQ(s.emission, t.emission);
@@ -116,6 +117,24 @@ void expect_same_shapes(const Scene& a, const Scene& b) {
     ASSERT_EQ(s.mesh.normals.size(), t.mesh.normals.size());
     for (size_t n = 0; n < s.mesh.normals.size(); ++n)
       EXPECT_TRUE(near_vec(s.mesh.normals[n], t.mesh.normals[n], 1e-6));
+  }
+}
+
+// The top-level shapes, then the prototypes (shapegroups) and the instances placing them.
+void expect_same_shapes(const Scene& a, const Scene& b) {
+  expect_same_shape_list(a, a.shapes, b, b.shapes);
+  ASSERT_EQ(a.prototypes.size(), b.prototypes.size());
+  for (size_t p = 0; p < a.prototypes.size(); ++p) {
+    SCOPED_TRACE("prototype " + a.prototypes[p].name);
+    expect_same_shape_list(a, a.prototypes[p].shapes, b, b.prototypes[p].shapes);
+  }
+  ASSERT_EQ(a.instances.size(), b.instances.size());
+  for (size_t i = 0; i < a.instances.size(); ++i) {
+    EXPECT_EQ(a.instances[i].prototype, b.instances[i].prototype);
+    for (int c = 0; c < 4; ++c)
+      EXPECT_TRUE(near_vec(vec3(a.instances[i].object_to_world[c]),
+                           vec3(b.instances[i].object_to_world[c]), 1e-6))
+          << "instance " << i << " column " << c;
   }
 }
 
@@ -194,7 +213,8 @@ TEST_P(RoundTrip, ImportsToTheSameSceneAndImage) {
 
 INSTANTIATE_TEST_SUITE_P(ShippedScenes, RoundTrip,
                          ::testing::Values("cornell-box", "cornell-spheres", "door-ajar",
-                                           "glass-table", "caustic-point", "glossy-plates"),
+                                           "glass-table", "caustic-point", "glossy-plates",
+                                           "torus-instances"),
                          [](const auto& test) {
                            std::string name = test.param;
                            for (char& c : name)
@@ -277,8 +297,8 @@ TEST(MitsubaExport, SaysWhichRenderFrameItWritesIn) {
   EXPECT_CONTAINS(read_text(dir.path() / "far.xml"), "the world position minus (1000000, 0, -2.5)");
 }
 
-// Mitsuba reads shapegroups and instances; gibench's importer does not (it refuses the
-// shapegroup shape type), so this checks what is written rather than reading it back.
+// What is written for prototypes; the round trip of scenes/torus-instances.json above reads
+// shapegroups and instances back.
 TEST(MitsubaExport, WritesPrototypesAsShapegroupsAndInstances) {
   TempDir dir;
   Scene scene;
