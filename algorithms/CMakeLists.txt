@@ -6,6 +6,7 @@ add_library(gibench_algorithms STATIC
   bdpt/mis_weight.cpp
   bdpt/subpath_sampler.cpp
   mlt/metropolis_light_transport.cpp
+  mlt/path_depth_distribution.cpp
   path/diffuse_vertices_x4.cpp
   path/path_tracer.cpp
   radiosity/coincident_surfaces.cpp

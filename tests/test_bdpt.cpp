@@ -15,12 +15,14 @@
 
 #include "algorithms/bdpt/mis_weight.h"
 #include "algorithms/bdpt/subpath_sampler.h"
+#include "algorithms/mlt/path_depth_distribution.h"
 #include "algorithms/registry.h"
 #include "analytic_scenes.h"
 #include "common/film_z_test.h"
 #include "common/input_error.h"
 #include "common/lights.h"
 #include "common/scene_loader.h"
+#include "common/statistics.h"
 #include "harness/pinned_reference.h"
 #include "harness/render_job.h"
 #include "scene_builders.h"
@@ -457,23 +459,25 @@ double luminance(const dvec3& c) {
   return 0.2126 * c.r + 0.7152 * c.g + 0.0722 * c.b;
 }
 
-TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
-  // Each pixel's samples are the estimates of independent chains (metropolis_light_transport.h),
-  // so the per-pixel Z-test uses the film's own variance: a batch mean over chains.
-  // Measured (256 passes, 32 x 32, 16 chains): image means 0.02% and 0.15% off the pins, b
-  // 0.01% and 0.13% off the pins' mean luminance, 99.97% and 99.93% of the pixel tests pass
-  // (worst |z| 5.1 and 5.7: 16 chains give the variance 15 degrees of freedom), acceptance
-  // 0.91 and 0.83. A wrong b (the image scaled by 0.97, which is what a 3% error in b does)
-  // must fail the image mean and the b test. Chains that share their random numbers are not
-  // independent, and their spread understates the variance: with every chain on chain 0's
-  // mutation and acceptance streams, caustic-point's pixel tests pass only 94.0% (worst |z|
-  // 10.6), and the test fails.
-  const double critical = testing::critical_z(0.01, 4);
+// The pins' test of one kernel: the per-pixel Z-test with the film's own variance (a batch
+// mean over the independent chains, metropolis_light_transport.h), the image mean, and b,
+// each required to reject the image or b scaled by 0.97 (what a 3% error in b does).
+//
+// The image mean's error is not the per-pixel variances summed: one chain's pixels share its
+// b̂_c and its path through the states, so they are correlated. The luminance of chain c's
+// image mean is b̂_c itself (each mutation records weights that sum to 1 over y), so the
+// luminance of the film's mean is the mean of b̂_c over the chains, and its standard error
+// is their spread over √chains (stats.b_standard_error, chains − 1 degrees of freedom).
+// Measured on the multiplexed kernel, 8 seeds: the per-pixel sum gave z with a spread of
+// 2.0 over the seeds on caustic-point (3.4 at seed 3: a false alarm); the chains' spread is
+// the honest error.
+void expect_converges_to_the_pins(const std::map<std::string, std::string>& settings, int passes) {
+  constexpr double kAlphaPerTest = 0.01 / 4;
   for (const char* file : {"cornell-box.json", "caustic-point.json"}) {
     SCOPED_TRACE(file);
     const Reference reference = pin(file);
     const Scene scene = small_scene(file, 32, 32);
-    const MltRun run = render_mlt(scene, 256, 3);
+    const MltRun run = render_mlt(scene, passes, 3, settings);
     ASSERT_EQ(run.film.total_nonfinite_samples(), 0u);
     const FilmZTest z = against_pin(run.film, reference, false);
     EXPECT_GT(z.pass_fraction(), 0.995) << "worst |z| " << z.worst_z;
@@ -482,19 +486,26 @@ TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
     for (const dvec3& v : reference.variance_of_mean.pixels) want_variance += v;
     const double n = static_cast<double>(reference.mean.pixels.size());
     want /= n;
-    const ImageMean got = image_mean_with_error(run.film);
-    auto z_mean = [&](double scale) {
-      return (scale * got.mean.g - want.g) /
-             std::sqrt(scale * scale * got.standard_error.g * got.standard_error.g +
-                       want_variance.g / (n * n));
+    const double got = luminance(image_mean_with_error(run.film).mean);
+    const double got_error = run.stats.at("b_standard_error").get<double>();
+    const double want_error =
+        std::sqrt(0.2126 * 0.2126 * want_variance.r + 0.7152 * 0.7152 * want_variance.g +
+                  0.0722 * 0.0722 * want_variance.b) /
+        n;
+    const double degrees = run.stats.at("chains").get<double>() - 1.0;
+    auto p_mean = [&](double scale) {
+      const double t = (scale * got - luminance(want)) /
+                       std::sqrt(scale * scale * got_error * got_error + want_error * want_error);
+      return stats::student_t_two_sided_p(t, degrees);
     };
-    EXPECT_LT(std::fabs(z_mean(1.0)), critical) << got.mean.g << " vs " << want.g;
-    EXPECT_GT(std::fabs(z_mean(0.97)), critical) << "a 3% error in b went unnoticed";
-    // b = ∫ y(u) du: the mean luminance of one bidirectional sample, which is the image's mean
-    // luminance. The chains' bootstraps and large steps sample y independently; their mean
-    // has a standard error of about the image's own.
+    EXPECT_GT(p_mean(1.0), kAlphaPerTest) << got << " vs " << luminance(want);
+    EXPECT_LT(p_mean(0.97), kAlphaPerTest) << "a 3% error in b went unnoticed";
+    // b = ∫ y(u) du: the mean luminance of one sample of either kernel, which is the image's
+    // mean luminance. The chains' bootstraps and large steps sample y independently; their
+    // mean has a standard error of about the image's own.
     const double b = run.stats.at("b_estimate").get<double>();
     const double expected_b = luminance(want);
+    EXPECT_NEAR(b, got, 1e-4 * got) << "the image's luminance is the chains' mean b";
     EXPECT_LT(std::fabs(b / expected_b - 1.0), 0.01) << b << " vs " << expected_b;
     EXPECT_GT(std::fabs(0.97 * b / expected_b - 1.0), 0.01);
     // The chain's acceptance is recorded: large steps are accepted less often than small.
@@ -506,25 +517,88 @@ TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
   }
 }
 
+TEST(Mlt, ConvergesToThePinsAndItsNormalisationIsTheImageLuminance) {
+  // Every strategy per mutation (the default).
+  // Measured (256 passes, 32 x 32, 16 chains): image means 0.02% and 0.15% off the pins, b
+  // 0.01% and 0.13% off the pins' mean luminance, 99.97% and 99.93% of the pixel tests pass
+  // (worst |z| 5.1 and 5.7: 16 chains give the variance 15 degrees of freedom), acceptance
+  // 0.91 and 0.83. Chains that share their random numbers are not independent, and their
+  // spread understates the variance: with every chain on chain 0's mutation and acceptance
+  // streams, caustic-point's pixel tests pass only 94.0% (worst |z| 10.6), and the test fails.
+  expect_converges_to_the_pins({}, 256);
+}
+
+TEST(Mlt, MultiplexedConvergesToThePins) {
+  // One strategy of one depth per mutation (Hachisuka et al. 2014), its contribution times
+  // (d + 2) / p(d). A pass is about eight times cheaper and its samples of y far noisier
+  // (one strategy, not the MIS combination of all), so b̂ needs more of them: at 2048 passes
+  // the chains' spread of b̂ on caustic-point was too wide to reject the 3% error
+  // (p = 0.049); 6144 passes take about 12 s on two cores. Mutations run by hand, each
+  // failed: without the 1/p(d) factor (image 67% and 76% dark, 32% and 9% of the pixel tests
+  // pass); with p(d) 10% too high at depth 1 alone (the image 2.3% and 3.2% dark: the image
+  // mean and b tests fail on both scenes).
+  expect_converges_to_the_pins({{"strategies_per_mutation", "one"}}, 6144);
+}
+
+TEST(Mlt, TheDepthDistributionsSharesOfTheUnitIntervalAreItsProbabilities) {
+  // p(d) is what the multiplexed contribution divides by, so it must be exactly the measure
+  // of the u that select d (path_depth_distribution.h): counted on a grid of 2^20 u, with
+  // the pilot's light at depths 0, 2 and 3 only, for a limit of 6 bounces and for none.
+  // Mutation run by hand: probability() with the floor of the next depth, φ(d + 1), fails
+  // the shares for unlimited bounces.
+  constexpr int kGrid = 1 << 20;
+  for (const int64_t max_bounces : {int64_t{6}, int64_t{-1}}) {
+    SCOPED_TRACE(max_bounces);
+    const PathDepthDistribution depths({3.0, 0.0, 1.0, 0.5}, max_bounces);
+    std::vector<double> share(64, 0.0);
+    for (int i = 0; i < kGrid; ++i) {
+      const auto choice = depths.sample((static_cast<float>(i) + 0.5f) / kGrid);
+      ASSERT_GE(choice.depth, 0);
+      ASSERT_LT(choice.depth, 64);
+      if (max_bounces >= 0) {
+        ASSERT_LE(choice.depth, max_bounces);
+      }
+      ASSERT_EQ(choice.probability, depths.probability(choice.depth));
+      share[static_cast<size_t>(choice.depth)] += 1.0 / kGrid;
+    }
+    double total = 0.0;
+    for (int64_t d = 0; d < 64; ++d) {
+      EXPECT_NEAR(share[static_cast<size_t>(d)], depths.probability(d), 1e-5) << d;
+      EXPECT_GT(depths.probability(d), max_bounces < 0 || d <= max_bounces ? 0.0 : -1.0) << d;
+      total += depths.probability(d);
+    }
+    EXPECT_NEAR(total, 1.0, 1e-6);
+    // The pilot's part: 90% of the choices in proportion to its luminance.
+    EXPECT_NEAR(depths.probability(0) - depths.probability(1),
+                0.9 * 3.0 / 4.5 + 0.1 * (max_bounces < 0 ? 0.25 - 0.1875 : 0.0), 1e-9);
+  }
+  EXPECT_EQ(PathDepthDistribution({}, 2).probability(3), 0.0);
+  EXPECT_NEAR(PathDepthDistribution({}, 2).probability(1), 1.0 / 3.0, 1e-12);
+}
+
 TEST(Mlt, SameImageForOneAndTwoThreadsAndSplitAdvances) {
-  const Scene scene = small_scene("cornell-spheres.json", 20, 20);
-  const Film one = render_mlt(scene, 6, 5, {}, 1).film;
-  const Film two = render_mlt(scene, 6, 5, {}, 2).film;
-  const AlgorithmEntry& entry = find_algorithm("mlt");
-  const SceneView view(scene);
-  auto split = entry.create();
-  split->prepare(view, Settings::resolve(entry.info().settings, {}, "mlt"), 5);
-  Film film(20, 20);
-  split->advance(film, 2);
-  split->advance(film, 4);
-  // Memory: at least the chains' histograms, one colour in double precision per pixel each.
-  EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(), 16u * 20u * 20u * sizeof(dvec3));
-  for (int y = 0; y < 20; ++y) {
-    for (int x = 0; x < 20; ++x) {
-      ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
-      ASSERT_EQ(one.mean(x, y), film.mean(x, y)) << x << "," << y;
-      ASSERT_EQ(one.pixel(x, y).samples, 16u) << "one sample per chain";
-      ASSERT_EQ(one.pixel(x, y).sum_of_squares[1], film.pixel(x, y).sum_of_squares[1]);
+  for (const char* strategies : {"all", "one"}) {
+    SCOPED_TRACE(strategies);
+    const std::map<std::string, std::string> settings = {{"strategies_per_mutation", strategies}};
+    const Scene scene = small_scene("cornell-spheres.json", 20, 20);
+    const Film one = render_mlt(scene, 6, 5, settings, 1).film;
+    const Film two = render_mlt(scene, 6, 5, settings, 2).film;
+    const AlgorithmEntry& entry = find_algorithm("mlt");
+    const SceneView view(scene);
+    auto split = entry.create();
+    split->prepare(view, Settings::resolve(entry.info().settings, settings, "mlt"), 5);
+    Film film(20, 20);
+    split->advance(film, 2);
+    split->advance(film, 4);
+    // Memory: at least the chains' histograms, one colour in double precision per pixel each.
+    EXPECT_GE(split->stats().at("peak_bytes").get<uint64_t>(), 16u * 20u * 20u * sizeof(dvec3));
+    for (int y = 0; y < 20; ++y) {
+      for (int x = 0; x < 20; ++x) {
+        ASSERT_EQ(one.mean(x, y), two.mean(x, y)) << x << "," << y;
+        ASSERT_EQ(one.mean(x, y), film.mean(x, y)) << x << "," << y;
+        ASSERT_EQ(one.pixel(x, y).samples, 16u) << "one sample per chain";
+        ASSERT_EQ(one.pixel(x, y).sum_of_squares[1], film.pixel(x, y).sum_of_squares[1]);
+      }
     }
   }
 }

@@ -53,6 +53,8 @@ void bidirectional_sample(const SubpathSampler& paths, float x, float y, Random&
       if (!connect(paths, scratch.light.data(), s, scratch.camera.data(), t, connection_random,
                    selection.mis && !single, c, scratch.counters))
         continue;
+      c.s = s;
+      c.t = t;
       sink(c, t == 1);
     }
   }

@@ -19,6 +19,7 @@ struct Contribution {
   Color value{0.0f};    // C*_{s,t}, times the MIS weight unless unweighted
   vec2 raster{0.0f};    // t = 1: the pixel position it lands on
   float weight = 0.0f;  // the strategy's MIS weight (1 when unweighted)
+  int s = 0, t = 0;     // the strategy, set by bidirectional_sample
 };
 
 // False when the strategy contributes nothing for these subpaths. `sampler` (Sampler or a

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "algorithms/bdpt/bidirectional_path_tracer.h"
+#include "algorithms/mlt/one_strategy_sample.h"
 #include "common/primary_samples.h"
 #include "common/tile_renderer.h"
 
@@ -18,38 +19,66 @@ namespace gibench {
 namespace {
 
 // Sampler streams: the bootstrap states' initial numbers, the chains' choices (start state,
-// acceptance) and the chains' mutations.
-constexpr uint64_t kStateStream = 10, kChainStream = 12, kMutationStream = 13;
-constexpr int kStreams = 3;  // camera subpath, light subpath, connections
+// acceptance), the chains' mutations and the multiplexed kernel's pilot.
+constexpr uint64_t kStateStream = 10, kChainStream = 12, kMutationStream = 13, kPilotStream = 14;
+// camera subpath, light subpath, connections, and the multiplexed kernel's depth and strategy
+constexpr int kStreams = 4;
+constexpr int kSelectionStream = 3;
 // Each chain's own bootstrap: N_pixels / chains states, and never fewer than this, so that a
 // chain of a small image still starts from a choice among many states.
 constexpr uint64_t kMinBootstrapPerChain = 64;
+// The multiplexed kernel's pilot: N_pixels / 8 bidirectional samples, at least this many, in
+// blocks of a fixed size so that its sums do not depend on the thread count.
+constexpr uint64_t kMinPilotSamples = 4096, kPilotBlock = 64;
 
 using State = MetropolisLightTransport::State;
 
-float luminance(const Color& c) {
-  return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
+uint32_t pixel_of(float px, float py, int width, int height) {
+  const int ix = std::min(static_cast<int>(px), width - 1);
+  const int iy = std::min(static_cast<int>(py), height - 1);
+  return static_cast<uint32_t>(iy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(ix);
 }
 
-void evaluate(const bdpt::SubpathSampler& paths, const bdpt::StrategySelection& selection,
-              int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch, State& out) {
-  out.contributions.clear();
-  out.y = 0.0f;
+// Every strategy of one bidirectional sample (strategies_per_mutation = all).
+void evaluate_all_strategies(const bdpt::SubpathSampler& paths,
+                             const bdpt::StrategySelection& selection, int width, int height,
+                             PrimarySamples& u, bdpt::SampleScratch& scratch, State& out) {
   PrimarySamples::Stream camera = u.stream(0), light = u.stream(1), connection = u.stream(2);
   const float x = static_cast<float>(width) * camera.next_1d();
   const float y = static_cast<float>(height) * camera.next_1d();
-  auto pixel_of = [&](float px, float py) {
-    const int ix = std::min(static_cast<int>(px), width - 1);
-    const int iy = std::min(static_cast<int>(py), height - 1);
-    return static_cast<uint32_t>(iy) * static_cast<uint32_t>(width) + static_cast<uint32_t>(ix);
-  };
-  const uint32_t own = pixel_of(x, y);
+  const uint32_t own = pixel_of(x, y, width, height);
   bdpt::bidirectional_sample(paths, x, y, camera, light, connection, selection, scratch,
                              [&](const bdpt::Contribution& c, bool splat) {
                                out.contributions.emplace_back(
-                                   splat ? pixel_of(c.raster.x, c.raster.y) : own, c.value);
+                                   splat ? pixel_of(c.raster.x, c.raster.y, width, height) : own,
+                                   c.value);
                                out.y += luminance(c.value);
                              });
+}
+
+// One strategy of one depth (strategies_per_mutation = one; Hachisuka et al. 2014, §4): the
+// depth d with probability p(d), the strategy s uniformly among the d + 2, and the
+// contribution divided by the probability of that choice, p(d) / (d + 2).
+void evaluate_one_strategy(const bdpt::SubpathSampler& paths, const PathDepthDistribution& depths,
+                           int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch,
+                           State& out) {
+  PrimarySamples::Stream choice = u.stream(kSelectionStream), camera = u.stream(0),
+                         light = u.stream(1), connection = u.stream(2);
+  const PathDepthDistribution::Choice depth = depths.sample(choice.next_1d());
+  const int strategies = static_cast<int>(depth.depth) + 2;
+  const int s =
+      std::min(static_cast<int>(choice.next_1d() * static_cast<float>(strategies)), strategies - 1);
+  const int t = strategies - s;
+  const float x = static_cast<float>(width) * camera.next_1d();
+  const float y = static_cast<float>(height) * camera.next_1d();
+  bdpt::Contribution c;
+  if (!mlt::one_strategy_sample(paths, x, y, s, t, camera, light, connection, scratch, c)) return;
+  const Color value =
+      c.value * static_cast<float>(static_cast<double>(strategies) / depth.probability);
+  out.contributions.emplace_back(
+      t == 1 ? pixel_of(c.raster.x, c.raster.y, width, height) : pixel_of(x, y, width, height),
+      value);
+  out.y = luminance(value);
 }
 
 // Adds a state's contributions, each divided by y and scaled by `weight`, to a histogram.
@@ -66,12 +95,19 @@ AlgorithmInfo MetropolisLightTransport::info() {
   info.name = "mlt";
   info.description =
       "Metropolis light transport in primary sample space (Kelemen et al. 2002) over the "
-      "bidirectional estimator; independent chains kept for the whole run, b refined by "
-      "their large steps.";
+      "bidirectional estimator, every strategy per mutation or, multiplexed, one (Hachisuka "
+      "et al. 2014); independent chains kept for the whole run, b refined by their large "
+      "steps.";
   // What the bidirectional estimator models, and nothing else.
   info.supported = BidirectionalPathTracer::info().supported;
   info.settings = bdpt::subpath_settings();
   const std::vector<SettingSpec> chains = {
+      SettingSpec::choice(
+          "strategies_per_mutation", "all", {"all", "one"},
+          "all: a state is a whole bidirectional sample, every strategy of every depth; one: "
+          "multiplexed MLT (Hachisuka et al. 2014), a state selects a path depth (by a "
+          "pilot's per-depth luminance) and one of its strategies, and contributes that "
+          "strategy alone, MIS-weighted, over its selection probability"),
       SettingSpec::integer("chains", 16, 2, 1024,
                            "independent Markov chains, each with its own bootstrap and b, "
                            "kept for the whole run; every pass's one mutation per pixel is "
@@ -99,6 +135,9 @@ void MetropolisLightTransport::prepare(const SceneView& view, const Settings& se
   subpaths_.emplace(view, *camera_, *lights_, settings);
   selection_ = {};
   selection_.max_bounces = settings.integer("max_bounces");
+  multiplexed_ = settings.choice("strategies_per_mutation") == "one";
+  depths_ = PathDepthDistribution({}, selection_.max_bounces);
+  pilot_samples_ = 0;
   seed_ = seed;
   chain_count_ = static_cast<int>(settings.integer("chains"));
   large_step_probability_ = static_cast<float>(settings.real("large_step_probability"));
@@ -113,7 +152,54 @@ double MetropolisLightTransport::Chain::b() const {
   return y_count ? y_sum / static_cast<double>(y_count) : 0.0;
 }
 
+void MetropolisLightTransport::evaluate(int width, int height, PrimarySamples& u,
+                                        bdpt::SampleScratch& scratch, State& out) const {
+  out.contributions.clear();
+  out.y = 0.0f;
+  if (multiplexed_) {
+    evaluate_one_strategy(*subpaths_, depths_, width, height, u, scratch, out);
+  } else {
+    evaluate_all_strategies(*subpaths_, selection_, width, height, u, scratch, out);
+  }
+}
+
+void MetropolisLightTransport::estimate_depth_distribution(int width, int height) {
+  const uint64_t pixels = static_cast<uint64_t>(width) * static_cast<uint64_t>(height);
+  const uint64_t blocks = (std::max(kMinPilotSamples, pixels / 8) + kPilotBlock - 1) / kPilotBlock;
+  pilot_samples_ = blocks * kPilotBlock;
+  // Per block, the luminance of its samples' contributions by depth s + t − 2.
+  std::vector<std::vector<double>> by_block(blocks);
+  tbb::enumerable_thread_specific<bdpt::SampleScratch> scratches;
+  tbb::parallel_for(
+      tbb::blocked_range<uint64_t>(0, blocks, 1), [&](const tbb::blocked_range<uint64_t>& range) {
+        FlushDenormalsGuard guard;
+        bdpt::SampleScratch& scratch = scratches.local();
+        for (uint64_t block = range.begin(); block != range.end(); ++block) {
+          std::vector<double>& sums = by_block[block];
+          for (uint64_t i = block * kPilotBlock; i != (block + 1) * kPilotBlock; ++i) {
+            Sampler random(seed_, i, 0, kPilotStream);
+            const float x = static_cast<float>(width) * random.next_1d();
+            const float y = static_cast<float>(height) * random.next_1d();
+            bdpt::bidirectional_sample(*subpaths_, x, y, random, random, random, selection_,
+                                       scratch, [&](const bdpt::Contribution& c, bool) {
+                                         const size_t depth = static_cast<size_t>(c.s + c.t - 2);
+                                         if (sums.size() <= depth) sums.resize(depth + 1, 0.0);
+                                         sums[depth] += static_cast<double>(luminance(c.value));
+                                       });
+          }
+        }
+      });
+  std::vector<double> luminance_by_depth;
+  for (const std::vector<double>& sums : by_block) {
+    if (luminance_by_depth.size() < sums.size()) luminance_by_depth.resize(sums.size(), 0.0);
+    for (size_t d = 0; d < sums.size(); ++d) luminance_by_depth[d] += sums[d];
+  }
+  depths_ = PathDepthDistribution(std::move(luminance_by_depth), selection_.max_bounces);
+  for (bdpt::SampleScratch& scratch : scratches) rays_.add(scratch.counters);
+}
+
 void MetropolisLightTransport::start_chains(int width, int height) {
+  if (multiplexed_) estimate_depth_distribution(width, height);
   const uint64_t pixels = static_cast<uint64_t>(width) * static_cast<uint64_t>(height);
   const size_t count = static_cast<size_t>(chain_count_);
   const uint64_t per_chain =
@@ -133,7 +219,7 @@ void MetropolisLightTransport::start_chains(int width, int height) {
                         PrimarySamples u(kStreams, Sampler(seed_, i, 0, kStateStream),
                                          Sampler(seed_, i, 0, kMutationStream), sigma_,
                                          large_step_probability_);
-                        evaluate(*subpaths_, selection_, width, height, u, scratch, state);
+                        evaluate(width, height, u, scratch, state);
                         y[i] = static_cast<double>(state.y);
                       }
                     });
@@ -168,8 +254,7 @@ void MetropolisLightTransport::start_chains(int width, int height) {
                       FlushDenormalsGuard guard;
                       bdpt::SampleScratch& scratch = scratches.local();
                       for (size_t c = range.begin(); c != range.end(); ++c)
-                        evaluate(*subpaths_, selection_, width, height, *chains_[c].u, scratch,
-                                 chains_[c].current);
+                        evaluate(width, height, *chains_[c].u, scratch, chains_[c].current);
                     });
   size_t bytes = y.capacity() * sizeof(double);
   for (bdpt::SampleScratch& s : scratches) {
@@ -186,7 +271,7 @@ void MetropolisLightTransport::run_chain(Chain& chain, uint64_t mutations, int w
   Counters& counters = chain.counters;
   for (uint64_t m = 0; m < mutations; ++m) {
     u.start_iteration();
-    evaluate(*subpaths_, selection_, width, height, u, scratch, chain.proposed);
+    evaluate(width, height, u, scratch, chain.proposed);
     const float y_now = chain.current.y, y_new = chain.proposed.y;
     const float accept = y_now > 0.0f ? std::min(1.0f, y_new / y_now) : 1.0f;
     // Expected-value splatting: both states, weighted by their chance to be next.
@@ -290,6 +375,21 @@ nlohmann::json MetropolisLightTransport::stats() const {
     b_sum += chain.b();
     without_light += chain.found_light ? 0 : 1;
   }
+  // p(d) for the depths up to the deepest the pilot saw light at (multiplexed kernel).
+  std::vector<double> depth_probabilities;
+  if (multiplexed_ && pilot_samples_)
+    for (int64_t d = 0; d < depths_.pilot_depths(); ++d)
+      depth_probabilities.push_back(depths_.probability(d));
+  // The spread of b̂_c over the chains: the standard error of their mean b̂, which is also the
+  // luminance of the film's image mean (each chain's is its b̂_c; docs/algorithms.md, "mlt").
+  double b_standard_error = 0.0;
+  if (chains_.size() > 1) {
+    const double b_mean = b_sum / static_cast<double>(chains_.size());
+    double squares = 0.0;
+    for (const Chain& chain : chains_) squares += (chain.b() - b_mean) * (chain.b() - b_mean);
+    b_standard_error = std::sqrt(squares / static_cast<double>(chains_.size() - 1) /
+                                 static_cast<double>(chains_.size()));
+  }
   const bdpt::WalkCounters& r = rays_;
   auto ratio = [](uint64_t a, uint64_t b) {
     return b ? static_cast<double>(a) / static_cast<double>(b) : 0.0;
@@ -304,9 +404,13 @@ nlohmann::json MetropolisLightTransport::stats() const {
        ratio(c.accepted - c.large_steps_accepted, c.mutations - c.large_steps)},
       {"bootstrap_samples", bootstrap},
       {"b_estimate", chains_.empty() ? 0.0 : b_sum / static_cast<double>(chains_.size())},
+      {"b_standard_error", b_standard_error},
       {"b_samples", b_samples},
       {"chains_without_light_at_start", without_light},
       {"chains", chain_count_},
+      {"strategies_per_mutation", multiplexed_ ? "one" : "all"},
+      {"pilot_samples", pilot_samples_},
+      {"depth_probabilities", depth_probabilities},
       {"rays_cast", r.camera_rays + r.light_rays + r.extension_rays + r.shadow_rays},
       {"camera_rays", r.camera_rays},
       {"light_rays", r.light_rays},
