@@ -43,9 +43,10 @@
 // own, and for every fixed p the estimate is the same image — so the film holds, per pixel,
 // the chains' estimates I_cj as its samples, and the film's variance of the mean is the
 // variance of a batch mean over independent chains: honest, unlike the variance of one
-// chain's correlated states. Each chain writes only its own histogram, and the film sums the
-// chains in chain order, so the image does not depend on the thread count or on how passes
-// are split between advances.
+// chain's correlated states. That holds per pixel; a chain's pixels are correlated, and the
+// image mean's error is the chains' spread of b̂ (stats.b_standard_error). Each chain writes only
+// its own histogram, and the film sums the chains in chain order, so the image does not depend on
+// the thread count or on how passes are split between advances.
 #pragma once
 
 #include <memory>
