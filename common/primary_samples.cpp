@@ -14,6 +14,7 @@ PrimarySamples::PrimarySamples(int streams, const Sampler& initial, const Sample
 
 void PrimarySamples::start_iteration() {
   ++iteration_;
+  changed_.clear();
   large_step_ = mutations_.next_1d() < large_step_probability_;
 }
 
@@ -22,14 +23,12 @@ void PrimarySamples::accept() {
 }
 
 void PrimarySamples::reject() {
-  for (auto& stream : coordinates_) {
-    for (Coordinate& c : stream) {
-      if (c.modified == iteration_) {
-        c.value = c.backup_value;
-        c.modified = c.backup_modified;
-      }
-    }
+  for (const auto& [stream, index] : changed_) {
+    Coordinate& c = coordinates_[stream][index];
+    c.value = c.backup_value;
+    c.modified = c.backup_modified;
   }
+  changed_.clear();
   --iteration_;
 }
 
@@ -53,6 +52,7 @@ float PrimarySamples::value(int stream, size_t index) {
     // next request mutates it again rather than reusing the rejected proposal's number.
     c.backup_value = c.value;
     c.backup_modified = 0;
+    changed_.emplace_back(static_cast<uint32_t>(stream), static_cast<uint32_t>(index));
     return c.value;
   }
   Coordinate& c = coords[index];
@@ -75,12 +75,14 @@ float PrimarySamples::value(int stream, size_t index) {
     c.value = v < 1.0f ? v : 1.0f - 0x1p-24f;
   }
   c.modified = iteration_;
+  changed_.emplace_back(static_cast<uint32_t>(stream), static_cast<uint32_t>(index));
   return c.value;
 }
 
 size_t PrimarySamples::bytes() const {
   size_t n = coordinates_.capacity() * sizeof(coordinates_[0]);
   for (const auto& stream : coordinates_) n += stream.capacity() * sizeof(Coordinate);
+  n += changed_.capacity() * sizeof(changed_[0]);
   return n;
 }
 

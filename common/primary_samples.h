@@ -21,6 +21,7 @@
 #pragma once
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "common/math.h"
@@ -73,6 +74,9 @@ class PrimarySamples {
   float normal();  // N(0, 1) by Box–Muller from `mutations_`
 
   std::vector<std::vector<Coordinate>> coordinates_;  // per stream
+  // (stream, index) of every coordinate this iteration updated, which reject() restores:
+  // a rejection costs the coordinates the proposal used, not all the chain ever used.
+  std::vector<std::pair<uint32_t, uint32_t>> changed_;
   Sampler initial_, mutations_;
   float sigma_, large_step_probability_;
   uint64_t iteration_ = 0, last_large_step_ = 0;
