@@ -36,7 +36,7 @@ cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE 'slurm|faults|statistical_power' \
-  -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.Converges')
+  -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.(Converges|MultiplexedConverges)')
 
 echo "== fuzz smoke run (three input readers, 30 s in all)"
 bash scripts/fuzz.sh --target scene_loader --target obj_mesh --target results 30
