@@ -33,10 +33,19 @@ void PrimarySamples::reject() {
 }
 
 float PrimarySamples::normal() {
-  // Box–Muller: √(−2 ln u₁) cos(2π u₂), with u₁ ∈ (0, 1] so the logarithm is finite.
+  // Box–Muller: √(−2 ln u₁) (cos 2π u₂, sin 2π u₂) are two independent N(0, 1), with
+  // u₁ ∈ (0, 1] so the logarithm is finite; the sine's is kept for the next call.
+  if (has_spare_normal_) {
+    has_spare_normal_ = false;
+    return spare_normal_;
+  }
   const float u1 = 1.0f - mutations_.next_1d();
   const float u2 = mutations_.next_1d();
-  return std::sqrt(-2.0f * std::log(u1)) * std::cos(2.0f * kPi * u2);
+  const float radius = std::sqrt(-2.0f * std::log(u1));
+  const float angle = 2.0f * kPi * u2;
+  spare_normal_ = radius * std::sin(angle);
+  has_spare_normal_ = true;
+  return radius * std::cos(angle);
 }
 
 float PrimarySamples::value(int stream, size_t index) {
@@ -68,7 +77,8 @@ float PrimarySamples::value(int stream, size_t index) {
     c.value = mutations_.next_1d();
   } else {
     const float steps = static_cast<float>(iteration_ - c.modified);
-    float v = c.value + sigma_ * std::sqrt(steps) * normal();
+    const float spread = steps == 1.0f ? sigma_ : sigma_ * std::sqrt(steps);
+    float v = c.value + spread * normal();
     v -= std::floor(v);
     // Rounding can leave exactly 1 after the wrap; the largest number below 1 that
     // Sampler returns is 1 − 2⁻²⁴.

@@ -79,6 +79,8 @@ class PrimarySamples {
   std::vector<std::pair<uint32_t, uint32_t>> changed_;
   Sampler initial_, mutations_;
   float sigma_, large_step_probability_;
+  float spare_normal_ = 0.0f;  // the second normal of the last Box–Muller pair
+  bool has_spare_normal_ = false;
   uint64_t iteration_ = 0, last_large_step_ = 0;
   bool large_step_ = true;  // iteration 0 draws every coordinate afresh
 };
