@@ -6,7 +6,7 @@
 # without the `faults` tests, which run real check cases in faulty binaries and are not built
 # there, docs/check.md, and without the tests whose purpose is statistical power rather than
 # new code paths: the committed-pin verification, the CheckFaults cases and the statistical
-# BDPT and MLT comparisons, which render thousands of samples through code the other tests
+# BDPT, MLT and Mitsuba comparisons, which render thousands of samples through code the other tests
 # reach, at 4-5x the Release time), then a
 # 40-second libFuzzer smoke run of five input readers (scripts/fuzz.sh: the scene, OBJ, PLY,
 # Mitsuba XML and results readers; the sixth, the matrix configuration, needs the whole
@@ -39,7 +39,7 @@ cmake --build build-sanitize --parallel "$(nproc)"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-sanitize && ctest --output-on-failure --timeout 1800 -j "$(nproc)" -LE 'slurm|faults|statistical_power' \
-  -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.(Converges|MultiplexedConverges)')
+  -E '^CheckFaults\.|^Bdpt\.(AgreesWith|EveryStrategy|RendersThe|LightTracing)|^Mlt\.(Converges|MultiplexedConverges)|^MitsubaPeer\.')
 
 echo "== fuzz smoke run (five input readers, 40 s in all)"
 bash scripts/fuzz.sh --target scene_loader --target obj_mesh --target results \
