@@ -132,6 +132,7 @@ bool sample_glossy(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, 
   if (!consistent_sides(g, out.wi, local.wi)) return false;
   out.weight = local.weight;
   out.pdf = local.pdf;
+  out.eta = local.eta;
   out.specular = false;
   return !is_black(out.weight);
 }
@@ -187,6 +188,7 @@ bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, Bs
       // light into the denser medium (Veach 1997, §5.2; pbrt-v4 §9.5.2). Camera paths trace
       // that flow backwards, so the factor applied here is 1/eta². Importance is not scaled.
       out.weight = Color(mode == TransportMode::Radiance ? 1.0f / (eta * eta) : 1.0f);
+      out.eta = mode == TransportMode::Radiance ? eta : 1.0f;
       return true;
     }
   }

@@ -46,6 +46,11 @@ struct BsdfSample {
   Color weight{0.0f};  // f · |cos θ_i| / pdf  (for specular lobes: the lobe's own weight)
   float pdf = 0.0f;    // solid-angle density; for specular lobes the discrete probability
   bool specular = false;
+  // The index whose radiance scaling 1/eta² `weight` holds: a refraction's relative index
+  // n_t / n_i in Radiance mode, 1 otherwise (reflections; Importance mode, which does not
+  // scale). Russian roulette leaves that scaling out of its survival probability (pbrt-v4
+  // §13.1.4, "etaScale").
+  float eta = 1.0f;
 };
 
 // Evaluates f(wo, wi) for non-specular materials (zero for mirrors and dielectrics, whose

@@ -137,6 +137,7 @@ bool dielectric_sample(const vec3& wo, float alpha, float eta, float u_lobe, vec
   // as for the smooth dielectric (common/bsdf.h, TransportMode); importance does not.
   const float g_ratio = ggx::masking_shadowing(wo, wt, alpha) / ggx::masking(wo, alpha);
   out.weight = Color(mode == TransportMode::Radiance ? g_ratio / (eta * eta) : g_ratio);
+  out.eta = mode == TransportMode::Radiance ? eta : 1.0f;
   return out.pdf > 0.0f;
 }
 

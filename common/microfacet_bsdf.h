@@ -29,6 +29,7 @@ struct LocalSample {
   vec3 wi{0.0f};
   Color weight{0.0f};
   float pdf = 0.0f;
+  float eta = 1.0f;  // the index of the radiance scaling `weight` holds (BsdfSample::eta)
 };
 
 Color conductor_evaluate(const vec3& wo, const vec3& wi, float alpha, const Color& f0);

@@ -169,6 +169,27 @@ TEST(PathTracer, ProgressiveAdvancesEqualOneBigAdvance) {
   EXPECT_EQ(a->stats()["samples_per_pixel"], 4);
 }
 
+TEST(PathTracer, RouletteLeavesRadianceScalingAtRefractionsOut) {
+  // Inside clear glass the throughput is 1/1.5² of the path's (radiance scales at the
+  // interface), yet the path carries all it carried: Russian roulette follows throughput ·
+  // eta_scale (pbrt-v4 §13.1.4), so with roulette from the first bounce no path through the
+  // lossless glass furnace ends by roulette. Mutation: without eta_scale in q, paths inside
+  // the sphere survived with q = 0.44 and 4,664 paths ended by roulette here.
+  const Scene scene = glass_furnace(MaterialKind::Dielectric, 1.0f);
+  const AlgorithmEntry& entry = find_algorithm("path");
+  const SceneView view(scene);
+  auto a = entry.create();
+  a->prepare(view,
+             Settings::resolve(entry.info().settings,
+                               {{"max_bounces", "-1"}, {"rr_start_bounce", "1"}}, "path"),
+             3);
+  Film film(scene.camera.width, scene.camera.height);
+  a->advance(film, 64);
+  const auto stats = a->stats();
+  EXPECT_EQ(stats["paths_ended"]["russian_roulette"].get<uint64_t>(), 0u);
+  EXPECT_GT(stats["paths_ended"]["escaped"].get<uint64_t>(), 0u);
+}
+
 TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
   const Scene scene = furnace(0.5f);
   const AlgorithmEntry& entry = find_algorithm("path");

@@ -20,7 +20,8 @@ std::vector<SettingSpec> subpath_settings() {
       max_bounces_setting("path", "Russian roulette alone ends subpaths"),
       SettingSpec::boolean("russian_roulette", true,
                            "end subpaths with survival probability q = min(1, max channel of "
-                           "the scattering weight), surviving subpaths weighted 1/q (unbiased)"),
+                           "the scattering weight, radiance's 1/eta² at refractions left out), "
+                           "surviving subpaths weighted 1/q (unbiased)"),
       SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
                            "first scattering at which Russian roulette may end a subpath"),
   };
@@ -132,8 +133,11 @@ void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& samp
     beta *= scattered.weight;
     // Scatterings so far, this one included: path.size() − 1 (the first vertex is the
     // camera or the light).
+    // Survival follows this vertex's weight without radiance's 1/eta² at a refraction
+    // (BsdfSample::eta), which says nothing about what the subpath carries.
     if (russian_roulette_ && static_cast<int64_t>(path.size()) - 1 >= rr_start_bounce_) {
-      const float q = std::min(1.0f, max_component(scattered.weight));
+      const float q =
+          std::min(1.0f, max_component(scattered.weight) * scattered.eta * scattered.eta);
       if (!(sampler.next_1d() < q)) return;
       beta /= q;
     }

@@ -8,8 +8,10 @@
 // escapes, a BSDF sample carries nothing, the vertex budget is reached or Russian roulette
 // ends them: from the `rr_start_bounce`-th scattering on, a walk goes on with probability
 // q = min(1, max channel of the scattering weight) and divides by q (Arvo & Kirk 1990), as
-// photons do. Roulette leaves each strategy unbiased and the weights unchanged: they depend
-// only on the path, not on how long its subpaths could have been.
+// photons do; at a refraction of a camera subpath the weight's radiance scaling 1/eta² is
+// left out of q (BsdfSample::eta), or entering glass would end 56% of the subpaths.
+// Roulette leaves each strategy unbiased and the weights unchanged: they depend only on the
+// path, not on how long its subpaths could have been.
 #pragma once
 
 #include <cstdint>

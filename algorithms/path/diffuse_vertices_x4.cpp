@@ -181,7 +181,8 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounter
   const V3 weighted = throughput * albedo;
   const I4 roulette = gather_mask([](const DiffuseLane& l) { return l.roulette; });
   const F4 u_roulette = gather([](const DiffuseLane& l) { return l.u_roulette; });
-  const F4 q = simd4::min(kOne, simd4::max_component(weighted));
+  const F4 eta_scale = gather([](const DiffuseLane& l) { return l.eta_scale; });
+  const F4 q = simd4::min(kOne, simd4::max_component(weighted) * eta_scale);
   const I4 survives = ~roulette | (u_roulette < q);
   const V3 next_throughput = simd4::select(roulette, weighted / q, weighted);
   const V3 next_origin = offset_ray_origin_x4(position, position_error, geometric, next_direction);

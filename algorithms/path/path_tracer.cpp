@@ -22,7 +22,8 @@ AlgorithmInfo PathTracer::info() {
       max_bounces_setting("path", "Russian roulette alone ends paths"),
       SettingSpec::boolean("russian_roulette", true,
                            "end paths with survival probability q = min(1, max throughput "
-                           "channel), surviving paths weighted 1/q (unbiased)"),
+                           "channel, radiance's 1/eta² at refractions left out), surviving "
+                           "paths weighted 1/q (unbiased)"),
       SettingSpec::integer("rr_start_bounce", 3, 1, 1000000,
                            "first bounce at which Russian roulette may end a path"),
   };
@@ -142,12 +143,14 @@ bool PathTracer::scatter(PathState& path, const vec3& wo, const SurfaceHit& hit,
   path.previous_specular = scattered.specular;
   path.previous_bsdf_pdf = scattered.pdf;
   path.previous_position = hit.position;
+  path.eta_scale *= scattered.eta * scattered.eta;
 
   // Russian roulette (Arvo & Kirk 1990): continue with probability q and divide by q, so
   // the expected contribution is unchanged. q follows the throughput, which stays near 1
-  // after the division, so survival tracks the surfaces' albedo.
+  // after the division, so survival tracks the surfaces' albedo; radiance's 1/eta² at
+  // refractions is left out (eta_scale), since it says nothing about what the path carries.
   if (russian_roulette_ && path.bounces + 1 >= rr_start_bounce_) {
-    const float q = std::min(1.0f, max_component(throughput));
+    const float q = std::min(1.0f, max_component(throughput) * path.eta_scale);
     if (!(sampler.next_1d() < q)) {
       ++counters.ended_roulette;
       return false;
@@ -195,6 +198,7 @@ bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const
   // its sampler with it.
   lane.roulette = russian_roulette_ && path.bounces + 1 >= rr_start_bounce_;
   if (lane.roulette) lane.u_roulette = sampler.next_1d();
+  lane.eta_scale = path.eta_scale;
   path.sampler = sampler;
   lane.hit = &hit;
   lane.wo = wo;

@@ -76,6 +76,10 @@ class PathTracer final : public Algorithm {
     float previous_bsdf_pdf = 0.0f;
     bool previous_specular = true;  // the camera "vertex" counts as specular: no MIS on hit
     int64_t bounces = 0;
+    // The product of eta² over the path's refractions: throughput · eta_scale is the
+    // throughput without radiance's 1/eta² scaling, which Russian roulette follows, so that
+    // entering glass (throughput × 1/1.5²) does not end 56% of the paths inside it.
+    float eta_scale = 1.0f;
     // The current vertex's light sample, waiting for its shadow ray: added to `radiance`
     // when the ray is not blocked.
     Color shadow_contribution{0.0f};
@@ -92,6 +96,7 @@ class PathTracer final : public Algorithm {
     vec2 u_light{0.0f}, u_direction{0.0f};
     bool roulette = false;  // Russian roulette applies at this vertex, with u_roulette
     float u_roulette = 0.0f;
+    float eta_scale = 1.0f;  // the path's (PathState::eta_scale)
   };
   static constexpr size_t kLanes = 4;
 
