@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
 # A matrix that mixes gibench's path tracer with the peer renderer mitsuba:path (docs/peers.md)
 # runs and reports: Mitsuba's cells are ok under a sample and a time budget on cornell-box,
-# not applicable on caustic-point (caustics from a point light, which Mitsuba's path tracer samples no better than ours), valid against docs/schemas/, and
-# in the report; an unknown peer is refused before anything runs; a Mitsuba that cannot be
-# started fails its cells with a reason that says how to install it, and the other cells
-# stay. Needs Mitsuba 3 in .venv-mitsuba (`scripts/setup.sh --mitsuba`).
+# not applicable on caustic-point (caustics from a point light, which Mitsuba's path tracer
+# samples no better than ours), valid against docs/schemas/, and in the report; an unknown
+# peer is refused before anything runs; a Mitsuba that cannot be started fails its cells with
+# a reason that says how to install it, and the other cells stay; Ctrl-C stops a Mitsuba
+# render and leaves no Mitsuba process. Needs Mitsuba 3 in .venv-mitsuba
+# (`scripts/setup.sh --mitsuba`).
 # Usage: peer_matrix_test.sh GIBENCH SOURCE_DIR
 set -euo pipefail
 gibench=$1
@@ -71,4 +73,44 @@ peer = [c for c in cells if c["label"] == "mitsuba-path" and "cornell" in c["sce
 assert peer and all(c["status"] == "failed" and "setup.sh --mitsuba" in c["reason"] for c in peer), peer
 assert all(c["status"] == "ok" for c in cells if c["label"] == "path" and "cornell" in c["scene"])
 PY
+# Ctrl-C during a Mitsuba render: the matrix stops within seconds with exit 130, the finished
+# cell stays, the unfinished one is discarded, and no Mitsuba process is left behind (in the
+# cell process's mode, the default, and in-process).
+cat >"$work/interrupt.json" <<JSON
+{"format": 1, "name": "interrupt", "scenes": ["$scenes/cornell-box.json"], "resolution": [32, 32],
+ "algorithms": [{"name": "mitsuba:path", "settings": {"variant": "scalar_rgb"}}],
+ "budgets": [{"samples": 2}, {"seconds": 60}], "seeds": [1],
+ "reference": {"pinned": "$scenes/references"}}
+JSON
+# Job control: a background job keeps SIGINT (without it, bash starts background jobs with
+# SIGINT ignored, and gibench keeps ignoring it).
+set -m
+for mode in supervised in-process; do
+  out=$work/interrupt-$mode
+  extra=()
+  [ "$mode" = in-process ] && extra=(--watchdog 0)
+  "$gibench" matrix --config "$work/interrupt.json" --out "$out" "${extra[@]}" \
+    >"$work/interrupt.log" 2>&1 &
+  pid=$!
+  for _ in $(seq 1 600); do
+    pgrep -f "mitsuba_render.py.*$out/cells/cornell-box__mitsuba-path__60s" >/dev/null && break
+    sleep 0.1
+  done
+  pgrep -f "mitsuba_render.py.*$out/cells/cornell-box__mitsuba-path__60s" >/dev/null ||
+    { cat "$work/interrupt.log"; fail "$mode: the 60 s Mitsuba cell never started"; }
+  sleep 1
+  start=$SECONDS
+  kill -INT "$pid"
+  status=0
+  wait "$pid" || status=$?
+  [ "$status" -eq 130 ] || { cat "$work/interrupt.log"; fail "$mode: exit $status after Ctrl-C, not 130"; }
+  [ $((SECONDS - start)) -le 8 ] || fail "$mode: took $((SECONDS - start)) s to stop"
+  sleep 0.5
+  ! pgrep -f "mitsuba_render.py.*$out" >/dev/null || fail "$mode: a Mitsuba process outlived the matrix"
+  [ -s "$out/cells/cornell-box__mitsuba-path__2spp__seed1/cell.json" ] ||
+    fail "$mode: the finished Mitsuba cell was lost"
+  [ ! -e "$out/cells/cornell-box__mitsuba-path__60s__seed1" ] ||
+    fail "$mode: the interrupted cell's folder is left"
+done
+
 echo "peer matrix: ok"
