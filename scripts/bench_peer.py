@@ -64,7 +64,9 @@ def main():
     parser.add_argument("--scene", required=True, type=pathlib.Path)
     parser.add_argument("--variant", default="llvm_ad_rgb")
     parser.add_argument("--spp", type=int, default=64)
-    parser.add_argument("--runs", type=int, default=4, help="alternating runs of each (>= 2)")
+    parser.add_argument("--runs", type=int, default=16,
+                        help="alternating runs of each (>= 2); the variance of heavy-tailed "
+                        "images needs many (4 read 0.82 where 16 read 0.97, docs/performance.md)")
     parser.add_argument("--resolution", type=int, default=256)
     parser.add_argument("--max-bounces", type=int, default=5)
     parser.add_argument("--out", type=pathlib.Path, default=pathlib.Path("out/bench-peer"))
