@@ -241,10 +241,7 @@ class MatrixRun {
   }
 
   json failed_record(const CellSpec& cell, const std::string& reason) const {
-    json out = cell_header(cell);
-    out["status"] = "failed";
-    out["reason"] = reason;
-    return out;
+    return failed_with(cell_header(cell), reason);
   }
 
   // The record of a cell that has nothing to render: not applicable (the algorithm cannot
@@ -379,11 +376,6 @@ class MatrixRun {
     const AlgorithmVariant& variant = config_.variants[cell.variant];
     const Budget& budget = config_.budgets[cell.budget];
     json out = cell_header(cell);
-    auto fail = [&](const std::string& reason) {
-      out["status"] = "failed";
-      out["reason"] = reason;
-      return out;
-    };
 
     SceneContext& context = scene(cell.scene);
     const AlgorithmEntry& entry = find_algorithm(variant.algorithm);
@@ -448,11 +440,11 @@ class MatrixRun {
       write_png(folder / "image.png", session.film());
       out["images"] = {{"exr", "cells/" + cell.id + "/image.exr"},
                        {"png", "cells/" + cell.id + "/image.png"}};
-      if (nonfinite > 0) return fail(fmt::format("{} NaN/Inf samples", nonfinite));
+      if (nonfinite > 0) return failed_with(out, fmt::format("{} NaN/Inf samples", nonfinite));
       out["status"] = "ok";
       return out;
     } catch (const std::exception& e) {
-      return fail(e.what());
+      return failed_with(out, e.what());
     }
   }
 

@@ -22,12 +22,11 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
 #include "common/input_error.h"
+#include "common/json_reader.h"
 #include "common/mitsuba_xml_export.h"
 #include "common/mitsuba_xml_loader.h"
 #include "common/scene.h"
@@ -48,8 +47,7 @@ struct TempDir : testing::TempDir {
 };
 
 std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  return read_text_file(file);
 }
 
 bool near(double a, double b, double relative) {
