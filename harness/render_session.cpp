@@ -91,6 +91,7 @@ uint64_t RenderSession::shown_call_passes(const Budget& budget) const {
   if (progress_.passes == 0 || !(progress_.render_seconds > 0.0)) return 1;
   const double rate = static_cast<double>(progress_.passes) / progress_.render_seconds;
   uint64_t passes = std::max<uint64_t>(1, static_cast<uint64_t>(rate * kShownCallSeconds));
+  // A sample budget is shown in steps of at most 1%.
   if (budget.kind == Budget::Kind::Samples)
     passes = std::min(passes, std::max<uint64_t>(1, (budget.samples + 99) / 100));
   return passes;
@@ -119,7 +120,9 @@ void RenderSession::run(const Budget& budget, const CheckpointSchedule& schedule
     const uint64_t checkpoint = schedule.next_after(progress_.passes);
     if (checkpoint != kNoCheckpoint) step = std::min(step, checkpoint - progress_.passes);
     step = std::min(step, kMaxPassesPerCall);
-    if (meter_) step = std::min(step, shown_call_passes(budget));
+    // Each call costs what an algorithm does once per call (MLT writes its chains' histograms
+    // to the film), so calls are split only for a meter that is shown.
+    if (meter_ && meter_->enabled()) step = std::min(step, shown_call_passes(budget));
     throw_if_interrupted();
     const double before = progress_.render_seconds;
     advance(step);

@@ -93,7 +93,8 @@ class RenderSession {
 
  private:
   void advance(uint64_t passes);
-  // The most passes of one call while shown on a meter.
+  // The most passes of one call while shown on a meter: about a quarter second of work, and
+  // at most 1% of a sample budget.
   uint64_t shown_call_passes(const Budget& budget) const;
 
   std::unique_ptr<tbb::global_control> parallelism_;

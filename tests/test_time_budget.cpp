@@ -266,6 +266,25 @@ TEST_F(RenderSessionTest, ShownOnAMeterCallsAreShortAndReported) {
   EXPECT_NE(text.find("box: done, 1000 passes"), std::string::npos) << text;
 }
 
+// A meter that is not shown (--no-progress) splits nothing: each call costs what an algorithm
+// does once per call (MLT writes its chains to the film), which would count in the render
+// time of benchmark runs.
+TEST_F(RenderSessionTest, HiddenMeterLeavesOneCall) {
+  std::FILE* log = std::tmpfile();
+  ASSERT_NE(log, nullptr);
+  {
+    ProgressMeter meter("box", "pass", "passes", log, false, false);
+    RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
+    session.show_progress(&meter);
+    session.prepare(Settings{}, 1);
+    session.run(Budget::of_samples(1000), CheckpointSchedule::final_only());
+    EXPECT_EQ(session.progress().passes, 1000u);
+    EXPECT_EQ(session.progress().advance_calls, 1u);
+  }
+  std::fclose(log);
+  EXPECT_EQ(calls_, std::vector<int>{1000});
+}
+
 // The default matrix's cells must keep their time budgets; here a tiny one that runs in
 // seconds checks what every cell record says about it.
 TEST(MatrixTimeBudgets, RecordedCostsObeyTheBudgets) {
