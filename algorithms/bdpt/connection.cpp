@@ -1,20 +1,73 @@
 #include "algorithms/bdpt/connection.h"
 
-#include <optional>
-
 #include "algorithms/bdpt/mis_weight.h"
 #include "common/primary_samples.h"
 
 namespace gibench::bdpt {
 
+namespace {
+
+// What every strategy ends with: its shadow ray, then its MIS weight. `sampled_light`: the
+// s = 1 strategy's light vertex, which is on neither subpath.
+bool finish(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
+            int t, const PathVertex* sampled_light, const Color& value, const Ray* shadow,
+            bool weighted, Contribution& out, WalkCounters& counters) {
+  if (shadow) {
+    ++counters.shadow_rays;
+    if (paths.view().occluded(*shadow)) return false;
+  }
+  out.weight = weighted ? mis_weight(paths, light, s, camera, t, sampled_light) : 1.0f;
+  out.value = value * out.weight;
+  return true;
+}
+
+// s = 1: next-event estimation from the camera subpath's last vertex. Its own function, so
+// that the light vertex it builds (a PathVertex is a hundred-odd bytes to initialise) is
+// built only for this strategy.
+template <class Random>
+bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera, int t,
+                          Random& sampler, bool weighted, Contribution& out,
+                          WalkCounters& counters) {
+  const SceneView& view = paths.view();
+  const PathVertex& z = camera[t - 1];
+  if (z.delta) return false;
+  const LightSampler& lights = paths.lights();
+  const float u_select = sampler.next_1d();
+  const vec2 u = sampler.next_2d();
+  LightSample sample;
+  if (!lights.sample(z.position(), u_select, u, sample)) return false;
+  const size_t picked = lights.pick(u_select);  // the light `sample` chose
+  const Color f = paths.scattering(z, sample.wi, z.to_before);
+  // f' |cos θ_z| with the geometric cosine gives f_s |ω_i·n_s| (subpath_sampler.h).
+  const Color value = z.beta * f * sample.radiance *
+                      (std::fabs(glm::dot(sample.wi, z.hit.geometric_normal)) / sample.pdf);
+  if (is_black(value)) return false;
+  PathVertex vertex;
+  vertex.kind = PathVertex::Kind::Light;
+  vertex.hit.position = sample.point;
+  vertex.hit.position_error = sample.point_error;
+  vertex.hit.geometric_normal = sample.normal;
+  vertex.hit.shading_normal = sample.normal;
+  const LightSampler::Entry& entry = lights.light(picked);
+  if (entry.kind == LightSampler::Kind::Emitter)
+    vertex.hit.emitter = static_cast<int32_t>(entry.index);
+  vertex.light = static_cast<int32_t>(picked);
+  vertex.delta_light = sample.is_delta;
+  vertex.pdf_forward = paths.light_origin_pdf(vertex);
+  const Ray shadow =
+      sample.is_delta ? view.spawn_ray_to(z.hit, sample.point)
+                      : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
+  return finish(paths, nullptr, 1, camera, t, &vertex, value, &shadow, weighted, out, counters);
+}
+
+}  // namespace
+
 template <class Random>
 bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
              int t, Random& sampler, bool weighted, Contribution& out, WalkCounters& counters) {
+  if (s == 1 && t > 1)
+    return connect_light_sample(paths, camera, t, sampler, weighted, out, counters);
   const SceneView& view = paths.view();
-  // s = 1: the light vertex the connection samples, built only then (a PathVertex is a
-  // hundred-odd bytes to initialise, for every strategy otherwise).
-  std::optional<PathVertex> sampled;
-  const PathVertex* sampled_light = nullptr;
   Color value(0.0f);
   Ray shadow;
   bool needs_shadow_ray = true;
@@ -49,37 +102,6 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     value = y.beta * f * (cos_y * importance / distance2);
     if (is_black(value)) return false;
     shadow = view.spawn_ray_to(y.hit, cam.position());
-  } else if (s == 1) {
-    // Next-event estimation from the camera subpath's last vertex.
-    const PathVertex& z = camera[t - 1];
-    if (z.delta) return false;
-    const LightSampler& lights = paths.lights();
-    const float u_select = sampler.next_1d();
-    const vec2 u = sampler.next_2d();
-    LightSample sample;
-    if (!lights.sample(z.position(), u_select, u, sample)) return false;
-    const size_t picked = lights.pick(u_select);  // the light `sample` chose
-    const Color f = paths.scattering(z, sample.wi, z.to_before);
-    // f' |cos θ_z| with the geometric cosine gives f_s |ω_i·n_s| (subpath_sampler.h).
-    value = z.beta * f * sample.radiance *
-            (std::fabs(glm::dot(sample.wi, z.hit.geometric_normal)) / sample.pdf);
-    if (is_black(value)) return false;
-    PathVertex& vertex = sampled.emplace();
-    vertex.kind = PathVertex::Kind::Light;
-    vertex.hit.position = sample.point;
-    vertex.hit.position_error = sample.point_error;
-    vertex.hit.geometric_normal = sample.normal;
-    vertex.hit.shading_normal = sample.normal;
-    const LightSampler::Entry& entry = lights.light(picked);
-    if (entry.kind == LightSampler::Kind::Emitter)
-      vertex.hit.emitter = static_cast<int32_t>(entry.index);
-    vertex.light = static_cast<int32_t>(picked);
-    vertex.delta_light = sample.is_delta;
-    vertex.pdf_forward = paths.light_origin_pdf(vertex);
-    sampled_light = &vertex;
-    shadow = sample.is_delta
-                 ? view.spawn_ray_to(z.hit, sample.point)
-                 : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
   } else {
     // Join a light subpath vertex and a camera subpath vertex.
     const PathVertex& y = light[s - 1];
@@ -98,13 +120,8 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     shadow = view.spawn_ray_to(y.hit, z.position(), z.hit.geometric_normal, z.hit.position_error);
   }
 
-  if (needs_shadow_ray) {
-    ++counters.shadow_rays;
-    if (view.occluded(shadow)) return false;
-  }
-  out.weight = weighted ? mis_weight(paths, light, s, camera, t, sampled_light) : 1.0f;
-  out.value = value * out.weight;
-  return true;
+  return finish(paths, light, s, camera, t, nullptr, value, needs_shadow_ray ? &shadow : nullptr,
+                weighted, out, counters);
 }
 
 template bool connect(const SubpathSampler&, const PathVertex*, int, const PathVertex*, int,
