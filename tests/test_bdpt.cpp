@@ -342,7 +342,8 @@ TEST(Bdpt, EveryStrategyOfTwoScatteringsAgreesWithNextEventEstimation) {
 // (mirror and glass make some vertices specular); each is cut at every (s, t), its light
 // part rebuilt with the densities the light subpath would have given it, and weighted by
 // mis_weight. `scale_density` multiplies the forward density of the first surface vertex
-// before weighting: the broken input.
+// before weighting: the broken input. Dropping the recursion's earlier sum in
+// accumulate_mis_sums (S_j = r_j² m_j) also made this test fail, as it should.
 std::vector<double> weight_sums_of_random_paths(float scale_density) {
   Scene scene = small_scene("cornell-spheres.json", 16, 16);
   const SceneView view(scene);
@@ -367,6 +368,7 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
     if (end == 0) continue;
     std::vector<bdpt::PathVertex> x(walk.begin(), walk.begin() + static_cast<long>(end) + 1);
     x[1].pdf_forward *= scale_density;
+    bdpt::accumulate_mis_sums(x, bdpt::SubpathKind::Camera);
     const int n = static_cast<int>(x.size());
     double sum = 0.0;
     for (int s = 0; s < n; ++s) {
@@ -389,6 +391,7 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
       for (int k = 0; k + 2 < s; ++k)
         light[k].pdf_reverse =
             light[k + 1].delta ? 0.0f : paths.pdf(light[k + 1], &light[k + 2], light[k]);
+      bdpt::accumulate_mis_sums(light, bdpt::SubpathKind::Light);
       // Strategies that would join at a specular vertex cannot make the path.
       if (s >= 2 && light[s - 1].delta) continue;
       if (t >= 2 && s >= 1 && x[static_cast<size_t>(t - 1)].delta) continue;

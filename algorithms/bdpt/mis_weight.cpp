@@ -16,6 +16,12 @@ struct ConnectionEdge {
   float distance2;  // |d|²
 };
 
+// (p_reverse / p_forward)², the factor a vertex contributes to the densities' ratios.
+float squared_ratio(float pdf_reverse, float pdf_forward) {
+  const float r = remap_zero(pdf_reverse) / remap_zero(pdf_forward);
+  return r * r;
+}
+
 // solid_angle_to_area across the connection to `to` (either end: the cosine's sign does
 // not matter), the same arithmetic bit for bit.
 float across(float pdf_solid_angle, const ConnectionEdge& edge, const PathVertex& to) {
@@ -27,6 +33,22 @@ float across(float pdf_solid_angle, const ConnectionEdge& edge, const PathVertex
 }
 
 }  // namespace
+
+void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {
+  for (size_t j = 0; j < path.size(); ++j) {
+    PathVertex& v = path[j];
+    if (j == 0 && kind == SubpathKind::Camera) {
+      v.mis_sum = 0.0f;
+      continue;
+    }
+    // A strategy whose connection would move to v needs v and the vertex before it (for a
+    // light vertex: the light's position) sampled by a density, not a Dirac delta.
+    const bool before_is_delta = j > 0 ? path[j - 1].delta : v.delta_light;
+    const float reachable = !v.delta && !before_is_delta ? 1.0f : 0.0f;
+    const float before = j > 0 ? path[j - 1].mis_sum : 0.0f;
+    v.mis_sum = squared_ratio(v.pdf_reverse, v.pdf_forward) * (reachable + before);
+  }
+}
 
 float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
                  const PathVertex* camera, int t, const PathVertex* sampled_light) {
@@ -71,37 +93,36 @@ float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
     if (z_before) z_before_reverse = sampler.emission_pdf(*z, *z_before);
   }
 
-  auto camera_reverse = [&](int i) {
-    if (i == t - 1) return z_reverse;
-    if (i == t - 2) return z_before_reverse;
-    return camera[i].pdf_reverse;
-  };
-  // The connected vertices scatter by the connection, not by their (possibly specular) BSDF
-  // samples: they count as non-delta.
-  auto camera_delta = [&](int i) { return i != t - 1 && camera[i].delta; };
-  auto light_vertex = [&](int i) -> const PathVertex& { return i == s - 1 ? *y : light[i]; };
-  auto light_reverse = [&](int i) {
-    if (i == s - 1) return y_reverse;
-    if (i == s - 2) return y_before_reverse;
-    return light[i].pdf_reverse;
-  };
-  auto light_delta = [&](int i) { return i != s - 1 && light[i].delta; };
-
-  float sum = 0.0f;
-  float ratio = 1.0f;
-  // Fewer camera vertices: strategies (s + t − i, i) for i = t − 1 … 1.
-  for (int i = t - 1; i > 0; --i) {
-    ratio *= remap_zero(camera_reverse(i)) / remap_zero(camera[i].pdf_forward);
-    if (!camera_delta(i) && !camera_delta(i - 1)) sum += ratio * ratio;
+  // Fewer camera vertices: strategies (s + t − i, i) for i = t − 1 … 1. The connected
+  // vertex counts as non-delta (it scatters by the connection, not by its BSDF sample).
+  float camera_sum = 0.0f;
+  if (t >= 2) {
+    float farther = 0.0f;  // i ≤ t − 2
+    if (t >= 3) {
+      const PathVertex& zb = camera[t - 2];
+      const float reachable = !zb.delta && !camera[t - 3].delta ? 1.0f : 0.0f;
+      farther =
+          squared_ratio(z_before_reverse, zb.pdf_forward) * (reachable + camera[t - 3].mis_sum);
+    }
+    const float reachable = !camera[t - 2].delta ? 1.0f : 0.0f;
+    camera_sum = squared_ratio(z_reverse, z->pdf_forward) * (reachable + farther);
   }
   // Fewer light vertices: strategies (i, s + t − i) for i = s − 1 … 0.
-  ratio = 1.0f;
-  for (int i = s - 1; i >= 0; --i) {
-    ratio *= remap_zero(light_reverse(i)) / remap_zero(light_vertex(i).pdf_forward);
-    const bool before_is_delta = i > 0 ? light_delta(i - 1) : light_vertex(0).delta_light;
-    if (!light_delta(i) && !before_is_delta) sum += ratio * ratio;
+  float light_sum = 0.0f;
+  if (s >= 1) {
+    float farther = 0.0f;  // i ≤ s − 2
+    if (s >= 2) {
+      const PathVertex& yb = light[s - 2];
+      const bool before_is_delta = s >= 3 ? light[s - 3].delta : yb.delta_light;
+      const float reachable = !yb.delta && !before_is_delta ? 1.0f : 0.0f;
+      const float beyond = s >= 3 ? light[s - 3].mis_sum : 0.0f;
+      farther = squared_ratio(y_before_reverse, yb.pdf_forward) * (reachable + beyond);
+    }
+    const bool before_is_delta = s >= 2 ? light[s - 2].delta : y->delta_light;
+    const float reachable = !before_is_delta ? 1.0f : 0.0f;
+    light_sum = squared_ratio(y_reverse, y->pdf_forward) * (reachable + farther);
   }
-  return 1.0f / (1.0f + sum);
+  return 1.0f / (1.0f + camera_sum + light_sum);
 }
 
 }  // namespace gibench::bdpt

@@ -18,16 +18,31 @@
 // subpath's (the light's selection probability times its area density) whatever rule chose
 // it, so that every strategy's weight of one path uses the same densities and the weights
 // sum to 1.
+//
+// The ratios of the vertices farther from the connection than those four are the subpath's
+// own, so their part of the sum is accumulated once per subpath (PathVertex::mis_sum, the
+// recursive form of van Antwerpen 2011 and Georgiev et al. 2012's implementation notes):
+// S_j = r_j² (m_j + S_{j−1}), with r_j the vertex's density ratio and m_j 1 when the
+// strategy that moves the connection to it can make the path. A weight then costs the same
+// for every path length.
 #pragma once
+
+#include <vector>
 
 #include "algorithms/bdpt/path_vertex.h"
 #include "algorithms/bdpt/subpath_sampler.h"
 
 namespace gibench::bdpt {
 
+// Fills the mis_sum of every vertex of a complete subpath from its densities: the camera's
+// (whose first vertex, the pinhole, no strategy can reach) or a light's (whose first vertex a
+// strategy reaches unless the light is a point).
+enum class SubpathKind { Camera, Light };
+void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind);
+
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with
-// their edges cached (link_to_before).
+// their edges cached (link_to_before) and their mis_sums accumulated.
 float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
                  const PathVertex* camera, int t, const PathVertex* sampled_light);
 

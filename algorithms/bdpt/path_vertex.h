@@ -40,6 +40,11 @@ struct PathVertex {
   vec3 to_before{0.0f};
   float distance2_before = 0.0f;
   float cos_before_over_distance = 1.0f;
+  // The part of the power heuristic's sum that the strategies cutting this subpath at or
+  // before this vertex add, with this subpath's own densities (mis_weight.h,
+  // accumulate_mis_sums): Σ_i Π_{k=i..j} (pdf_reverse_k / pdf_forward_k)² over the strategies
+  // i ≤ j that can make the path. Set once the subpath is complete.
+  float mis_sum = 0.0f;
 
   const vec3& position() const { return hit.position; }
   // The vertex lies on a surface: densities converted to it carry its cosine.

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "algorithms/bdpt/mis_weight.h"
 #include "common/light_emission.h"
 #include "common/primary_samples.h"
 
@@ -42,6 +43,7 @@ void SubpathSampler::camera_subpath(float x, float y, Random& sampler,
   const Ray ray = camera_.generate_ray(x, y);
   walk(ray, Color(1.0f), camera_.direction_pdf(ray.direction), sampler, TransportMode::Radiance,
        path, max_vertices, counters);
+  accumulate_mis_sums(path, SubpathKind::Camera);
 }
 
 template <class Random>
@@ -77,7 +79,10 @@ void SubpathSampler::light_subpath(Random& sampler, std::vector<PathVertex>& pat
   origin.delta_light = emission.delta_position;
   origin.pdf_forward = lights_.selection_probability(light) * emission.pdf_position;
   origin.beta = Color(1.0f / origin.pdf_forward);
-  if (!below_limit(path.size(), max_vertices)) return;
+  if (!below_limit(path.size(), max_vertices)) {
+    accumulate_mis_sums(path, SubpathKind::Light);
+    return;
+  }
   // Power of the emitted ray: L_e |cos θ| / (p_A p_ω) (light_emission.h).
   const float cos_theta =
       origin.on_surface() ? std::fabs(glm::dot(emission.normal, emission.direction)) : 1.0f;
@@ -85,6 +90,7 @@ void SubpathSampler::light_subpath(Random& sampler, std::vector<PathVertex>& pat
       emission.radiance * (cos_theta / (origin.pdf_forward * emission.pdf_direction));
   walk(emission_ray(view_, emission), beta, emission.pdf_direction, sampler,
        TransportMode::Importance, path, max_vertices, counters);
+  accumulate_mis_sums(path, SubpathKind::Light);
 }
 
 template <class Random>

@@ -165,8 +165,8 @@ gibench_add_fault(NAME sppm_density SOURCE algorithms/photon/sppm.cpp
   REPLACEMENT "      const dvec3 estimate = state.direct / n + 0.97 * state.flux / (n * area);"
   EXPECT sppm-furnace-rho09:image_mean)
 gibench_add_fault(NAME bdpt_mis_weight SOURCE algorithms/bdpt/mis_weight.cpp
-  LINE "  return 1.0f / (1.0f + sum);"
-  REPLACEMENT "  return 1.0f / (1.0f + 0.9f * sum);"
+  LINE "  return 1.0f / (1.0f + camera_sum + light_sum);"
+  REPLACEMENT "  return 1.0f / (1.0f + 0.9f * (camera_sum + light_sum));"
   EXPECT bdpt-cornell-box:image_mean bdpt-caustic-point:image_mean)
 gibench_add_fault(NAME mlt_normalisation SOURCE algorithms/mlt/metropolis_light_transport.cpp
   LINE "  return y_count ? y_sum / static_cast<double>(y_count) : 0.0;"
