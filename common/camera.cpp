@@ -44,6 +44,10 @@ bool Camera::raster_of_offset(const vec3& d, vec2& raster) const {
 
 float Camera::direction_pdf(const vec3& direction) const {
   vec2 raster;
+  return direction_pdf(direction, raster);
+}
+
+float Camera::direction_pdf(const vec3& direction, vec2& raster) const {
   if (!raster_of_offset(direction, raster)) return 0.0f;
   const float cos_theta = glm::dot(direction, w_);
   return 1.0f / (image_area_ * cos_theta * cos_theta * cos_theta);

@@ -38,6 +38,9 @@ class Camera {
   bool raster_position(const vec3& point, vec2& raster) const;
   // p(ω) for a unit direction leaving the camera; zero outside the image.
   float direction_pdf(const vec3& direction) const;
+  // The same, with the raster position the direction projects to (one projection for
+  // light tracing's splat and its density).
+  float direction_pdf(const vec3& direction, vec2& raster) const;
   float importance(const vec3& direction) const;
   float image_area_at_unit_distance() const { return image_area_; }
 

@@ -395,7 +395,12 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
       // Strategies that would join at a specular vertex cannot make the path.
       if (s >= 2 && light[s - 1].delta) continue;
       if (t >= 2 && s >= 1 && x[static_cast<size_t>(t - 1)].delta) continue;
-      sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr);
+      const bdpt::ConnectionEdge edge =
+          s > 0 ? bdpt::connection_edge(paths, light[static_cast<size_t>(s - 1)],
+                                        x[static_cast<size_t>(t - 1)])
+                : bdpt::ConnectionEdge{};
+      sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr,
+                              &edge);
     }
     sums.push_back(sum);
   }

@@ -10,13 +10,13 @@ namespace {
 // What every strategy ends with: its shadow ray, then its MIS weight. `sampled_light`: the
 // s = 1 strategy's light vertex, which is on neither subpath.
 bool finish(const SubpathSampler& paths, const PathVertex* light, int s, const PathVertex* camera,
-            int t, const PathVertex* sampled_light, const Color& value, const Ray* shadow,
-            bool weighted, Contribution& out, WalkCounters& counters) {
+            int t, const PathVertex* sampled_light, const ConnectionEdge* edge, const Color& value,
+            const Ray* shadow, bool weighted, Contribution& out, WalkCounters& counters) {
   if (shadow) {
     ++counters.shadow_rays;
     if (paths.view().occluded(*shadow)) return false;
   }
-  out.weight = weighted ? mis_weight(paths, light, s, camera, t, sampled_light) : 1.0f;
+  out.weight = weighted ? mis_weight(paths, light, s, camera, t, sampled_light, edge) : 1.0f;
   out.value = value * out.weight;
   return true;
 }
@@ -57,7 +57,9 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   const Ray shadow =
       sample.is_delta ? view.spawn_ray_to(z.hit, sample.point)
                       : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
-  return finish(paths, nullptr, 1, camera, t, &vertex, value, &shadow, weighted, out, counters);
+  const ConnectionEdge edge = weighted ? connection_edge(paths, vertex, z) : ConnectionEdge{};
+  return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
+                counters);
 }
 
 }  // namespace
@@ -71,6 +73,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
   Color value(0.0f);
   Ray shadow;
   bool needs_shadow_ray = true;
+  ConnectionEdge edge;  // s ≥ 1
 
   if (s == 0) {
     // The camera subpath reached a light by itself.
@@ -85,11 +88,14 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     // here (and pbrt-v4), the camera does not see it.
     if (y.delta || y.delta_light) return false;
     const Camera& cam = paths.camera();
-    if (!cam.raster_position(y.position(), out.raster)) return false;
-    const vec3 d = cam.position() - y.position();
-    const float distance2 = glm::dot(d, d);
-    const vec3 towards_camera = d / std::sqrt(distance2);
-    const float importance = cam.direction_pdf(-towards_camera);  // W_e cos θ_camera
+    edge.d = cam.position() - y.position();
+    edge.distance2 = glm::dot(edge.d, edge.d);
+    edge.unit = edge.d / std::sqrt(edge.distance2);
+    const vec3& towards_camera = edge.unit;
+    // W_e cos θ_camera, and the pixel the direction falls in (zero outside the image).
+    edge.camera_pdf = cam.direction_pdf(-towards_camera, out.raster);
+    if (!(edge.camera_pdf > 0.0f)) return false;
+    const float importance = edge.camera_pdf;
     Color f;
     float cos_y = 1.0f;
     if (s == 1) {
@@ -99,7 +105,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
       f = paths.scattering(y, y.to_before, towards_camera);
       cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     }
-    value = y.beta * f * (cos_y * importance / distance2);
+    value = y.beta * f * (cos_y * importance / edge.distance2);
     if (is_black(value)) return false;
     shadow = view.spawn_ray_to(y.hit, cam.position());
   } else {
@@ -107,10 +113,12 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     const PathVertex& y = light[s - 1];
     const PathVertex& z = camera[t - 1];
     if (y.delta || z.delta) return false;
-    const vec3 d = z.position() - y.position();
-    const float distance2 = glm::dot(d, d);
-    if (!(distance2 > 0.0f)) return false;
-    const vec3 y_to_z = d / std::sqrt(distance2);
+    edge.d = z.position() - y.position();
+    edge.distance2 = glm::dot(edge.d, edge.d);
+    if (!(edge.distance2 > 0.0f)) return false;
+    edge.unit = edge.d / std::sqrt(edge.distance2);
+    const vec3& y_to_z = edge.unit;
+    const float distance2 = edge.distance2;
     const Color f_y = paths.scattering(y, y.to_before, y_to_z);
     const Color f_z = paths.scattering(z, -y_to_z, z.to_before);
     const float geometry = std::fabs(glm::dot(y.hit.geometric_normal, y_to_z)) *
@@ -120,8 +128,8 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     shadow = view.spawn_ray_to(y.hit, z.position(), z.hit.geometric_normal, z.hit.position_error);
   }
 
-  return finish(paths, light, s, camera, t, nullptr, value, needs_shadow_ray ? &shadow : nullptr,
-                weighted, out, counters);
+  return finish(paths, light, s, camera, t, nullptr, &edge, value,
+                needs_shadow_ray ? &shadow : nullptr, weighted, out, counters);
 }
 
 template bool connect(const SubpathSampler&, const PathVertex*, int, const PathVertex*, int,

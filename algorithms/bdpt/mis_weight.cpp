@@ -9,13 +9,6 @@ float remap_zero(float pdf) {
   return pdf != 0.0f ? pdf : 1.0f;
 }
 
-// The connecting edge from y to z, shared by the two densities across it.
-struct ConnectionEdge {
-  vec3 d;           // z − y
-  vec3 unit;        // glm::normalize(d): towards z; its negation (exact) towards y
-  float distance2;  // |d|²
-};
-
 // (p_reverse / p_forward)², the factor a vertex contributes to the densities' ratios.
 float squared_ratio(float pdf_reverse, float pdf_forward) {
   const float r = remap_zero(pdf_reverse) / remap_zero(pdf_forward);
@@ -34,6 +27,17 @@ float across(float pdf_solid_angle, const ConnectionEdge& edge, const PathVertex
 
 }  // namespace
 
+ConnectionEdge connection_edge(const SubpathSampler& sampler, const PathVertex& y,
+                               const PathVertex& z) {
+  ConnectionEdge edge;
+  edge.d = z.position() - y.position();
+  edge.distance2 = glm::dot(edge.d, edge.d);
+  edge.unit = edge.d / std::sqrt(edge.distance2);
+  if (z.kind == PathVertex::Kind::Camera)
+    edge.camera_pdf = sampler.camera().direction_pdf(-edge.unit);
+  return edge;
+}
+
 void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {
   for (size_t j = 0; j < path.size(); ++j) {
     PathVertex& v = path[j];
@@ -51,7 +55,8 @@ void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {
 }
 
 float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
-                 const PathVertex* camera, int t, const PathVertex* sampled_light) {
+                 const PathVertex* camera, int t, const PathVertex* sampled_light,
+                 const ConnectionEdge* connection) {
   // The connected vertices (y on the light side, z on the camera side) and their
   // predecessors.
   const PathVertex* y = s > 0 ? (s == 1 && sampled_light ? sampled_light : &light[s - 1]) : nullptr;
@@ -61,24 +66,25 @@ float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
 
   // The four reverse densities the connection defines: SubpathSampler::pdf's values, with
   // the directions along the subpaths' edges taken from the vertices' cached edges
-  // (PathVertex::to_before) and the connecting edge computed once. A surface vertex with a
-  // predecessor on its subpath scatters by its BSDF; the camera and light vertices by their
-  // own rules (SubpathSampler::pdf).
+  // (PathVertex::to_before) and those along the connecting edge from `connection`. A
+  // surface vertex with a predecessor on its subpath scatters by its BSDF; the camera and
+  // light vertices by their own rules (SubpathSampler::pdf): the camera by p(ω), a light
+  // vertex (s = 1) by its emission.
   float z_reverse = 0.0f, z_before_reverse = 0.0f, y_reverse = 0.0f, y_before_reverse = 0.0f;
   if (y && z) {
-    ConnectionEdge edge;
-    edge.d = z->position() - y->position();
-    edge.unit = glm::normalize(edge.d);
-    edge.distance2 = glm::dot(edge.d, edge.d);
+    const ConnectionEdge& edge = *connection;
     const bool y_scatters = y->kind == PathVertex::Kind::Surface;
     const bool z_scatters = z->kind == PathVertex::Kind::Surface;
-    z_reverse =
-        y_scatters ? (y_before ? across(bsdf_pdf(y->hit, y->to_before, edge.unit), edge, *z) : 0.0f)
-                   : sampler.pdf(*y, y_before, *z);
-    y_reverse =
-        z_scatters
-            ? (z_before ? across(bsdf_pdf(z->hit, z->to_before, -edge.unit), edge, *y) : 0.0f)
-            : sampler.pdf(*z, z_before, *y);
+    if (y_scatters) {
+      if (y_before) z_reverse = across(bsdf_pdf(y->hit, y->to_before, edge.unit), edge, *z);
+    } else {
+      z_reverse = across(sampler.emission_direction_pdf(*y, edge.unit), edge, *z);
+    }
+    if (z_scatters) {
+      if (z_before) y_reverse = across(bsdf_pdf(z->hit, z->to_before, -edge.unit), edge, *y);
+    } else {
+      y_reverse = across(edge.camera_pdf, edge, *y);
+    }
     if (z_before)
       z_before_reverse =
           z_scatters ? solid_angle_to_area_before(bsdf_pdf(z->hit, -edge.unit, z->to_before), *z)

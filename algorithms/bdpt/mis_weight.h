@@ -40,10 +40,24 @@ namespace gibench::bdpt {
 enum class SubpathKind { Camera, Light };
 void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind);
 
+// The edge a strategy adds from its last light-side vertex y to its last camera-side vertex
+// z (s ≥ 1, t ≥ 1): computed once by connect, for the contribution and for the densities
+// across it.
+struct ConnectionEdge {
+  vec3 d{0.0f};             // z − y
+  vec3 unit{0.0f};          // d / |d|: towards z; its negation (exact) towards y
+  float distance2 = 0.0f;   // |d|²
+  float camera_pdf = 0.0f;  // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
+};
+ConnectionEdge connection_edge(const SubpathSampler& sampler, const PathVertex& y,
+                               const PathVertex& z);
+
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with
-// their edges cached (link_to_before) and their mis_sums accumulated.
+// their edges cached (link_to_before) and their mis_sums accumulated; `connection` the
+// edge between them (unused for s = 0).
 float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
-                 const PathVertex* camera, int t, const PathVertex* sampled_light);
+                 const PathVertex* camera, int t, const PathVertex* sampled_light,
+                 const ConnectionEdge* connection);
 
 }  // namespace gibench::bdpt

@@ -156,15 +156,14 @@ float SubpathSampler::emission_pdf(const PathVertex& v, const PathVertex& next) 
   const vec3 d = next.position() - v.position();
   const float length = glm::length(d);
   if (!(length > 0.0f)) return 0.0f;
-  const vec3 direction = d / length;
-  float pdf_direction = 0.0f;
-  if (v.delta_light) {
-    pdf_direction = point_light_direction_pdf();
-  } else if (v.hit.emitter >= 0) {
-    const Emitter& e = view_.emitters()[static_cast<size_t>(v.hit.emitter)];
-    pdf_direction = emitter_direction_pdf(e, v.hit.geometric_normal, direction);
-  }
-  return solid_angle_to_area(pdf_direction, v.position(), next);
+  return solid_angle_to_area(emission_direction_pdf(v, d / length), v.position(), next);
+}
+
+float SubpathSampler::emission_direction_pdf(const PathVertex& v, const vec3& direction) const {
+  if (v.delta_light) return point_light_direction_pdf();
+  if (v.hit.emitter < 0) return 0.0f;
+  const Emitter& e = view_.emitters()[static_cast<size_t>(v.hit.emitter)];
+  return emitter_direction_pdf(e, v.hit.geometric_normal, direction);
 }
 
 float SubpathSampler::pdf(const PathVertex& at, const PathVertex* before,

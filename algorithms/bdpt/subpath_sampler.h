@@ -80,6 +80,8 @@ class SubpathSampler {
   // Per unit area at `next`, the density with which light vertex or emitting surface `v`
   // emits towards `next`.
   float emission_pdf(const PathVertex& v, const PathVertex& next) const;
+  // Per unit solid angle, the density with which `v` emits in unit `direction`.
+  float emission_direction_pdf(const PathVertex& v, const vec3& direction) const;
   // Per unit area, the density with which a light subpath starts at `v` (a point on an
   // emitter, or a light vertex): the light's selection probability times its position
   // density; for a point light the selection probability alone.
