@@ -28,6 +28,10 @@ add_library(gibench_algorithms STATIC
   whitted/specular_branches.cpp
   whitted/whitted_ray_tracer.cpp
 )
+# The four-lane kernel's double lanes (simd4::D4, for the ray-sphere quadratic) are 32-byte
+# vectors passed by value between inline functions, which GCC notes (-Wpsabi) would change the
+# ABI between builds with and without AVX; no such call leaves this translation unit.
+set_source_files_properties(path/diffuse_vertices_x4.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_link_libraries(gibench_algorithms PUBLIC gibench_common PRIVATE gibench_warnings)
 # Photon maps: nanoflann's header-only kd-tree (Debian libnanoflann-dev).
 find_package(nanoflann REQUIRED)

@@ -2,9 +2,9 @@
 
 #include <algorithm>
 
+#include "common/light_sample_geometry.h"
 #include "common/ray_spawn.h"
 #include "common/sampling.h"
-#include "common/sphere_geometry.h"
 
 namespace gibench {
 
@@ -15,10 +15,6 @@ namespace {
 float channel_mean(const Color& c) {
   return (c.r + c.g + c.b) / 3.0f;
 }
-
-// Points closer to a sphere's centre than this (relative to r²) sample it by area: from on
-// or inside the sphere, the cone construction is undefined.
-constexpr float kSphereInsideTolerance = 1e-4f;
 
 }  // namespace
 
@@ -81,6 +77,14 @@ size_t LightSampler::pick(float u_select) const {
   return std::min(first_greater, lights_.size() - 1);
 }
 
+const Emitter* LightSampler::lane_emitter(size_t light, const vec3& from) const {
+  const Entry& entry = lights_[light];
+  if (entry.kind != Kind::Emitter) return nullptr;
+  const Emitter& e = view_.emitters()[entry.index];
+  if (e.kind == Emitter::Kind::Triangle) return &e;
+  return sphere_cone_applies(e.center, e.radius, from) ? &e : nullptr;
+}
+
 bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample& out) const {
   if (lights_.empty()) return false;
   const size_t light = pick(u_select);
@@ -122,72 +126,44 @@ bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample&
   const Emitter& e = view_.emitters()[entry.index];
   out.is_delta = false;
   out.at_infinity = false;
-  if (e.kind == Emitter::Kind::Triangle) {
-    const vec3 b = sampling::uniform_triangle_barycentrics(u);
-    out.point = b.x * e.p0 + b.y * e.p1 + b.z * e.p2;
-    out.point_error = barycentric_point_error(b, e.p0, e.p1, e.p2);
-    out.normal = e.normal;
-  } else {
-    const vec3 to_center = e.center - from;
-    const float distance2 = glm::dot(to_center, to_center);
-    const float radius2 = e.radius * e.radius;
-    if (distance2 <= radius2 * (1.0f + kSphereInsideTolerance)) {
-      out.normal = sampling::uniform_sphere(u);
-      out.point = e.center + e.radius * out.normal;
-      out.point_error = sphere_point_error(out.point);
-    } else {
-      // Uniform in the cone of directions that hit the sphere; the point is where that
-      // direction first meets it.
-      const float sin2_theta_max = radius2 / distance2;
-      const float cos_theta_max = safe_sqrt(1.0f - sin2_theta_max);
-      const float distance = std::sqrt(distance2);
-      const vec3 axis = to_center / distance;
-      const vec3 wi = Frame(axis).to_world(sampling::uniform_cone(u, cos_theta_max));
-      const Sphere sphere{e.center, e.radius};
-      const auto roots = intersect_sphere(sphere, from, wi);
-      // A direction at the cone's rim can miss by rounding; the tangent point is then the
-      // closest point of the ray to the centre.
-      const float t = roots ? static_cast<float>(roots->t0) : glm::dot(to_center, wi);
-      out.point = from + t * wi;
-      out.normal = glm::normalize(out.point - e.center);
-      out.point = e.center + e.radius * out.normal;
-      out.point_error = sphere_point_error(out.point);
-      out.wi = wi;
-      out.radiance = e.radiance;
-      if (!e.two_sided && glm::dot(-wi, out.normal) <= 0.0f) return false;
-      out.pdf = select * sampling::uniform_cone_pdf(cos_theta_max);
-      return out.pdf > 0.0f;
-    }
-  }
-  const vec3 d = out.point - from;
-  const float distance2 = glm::dot(d, d);
-  // −d·n = |d| cos θ_light, computed beside |d|² rather than from the unit direction after
-  // the square root, so that the square root and the division below are the only links in
-  // the chain from the point to the density.
-  const float d_cos_light = -glm::dot(d, out.normal);
-  if (!(distance2 > 0.0f)) return false;
-  if (!e.two_sided && d_cos_light <= 0.0f) return false;
-  if (d_cos_light == 0.0f) return false;
-  const float distance = std::sqrt(distance2);
-  out.wi = d * (1.0f / distance);
   out.radiance = e.radiance;
-  // Area density 1/A converted to solid angle (pbrt-v4 eq. 4.13):
-  // dist² / (A |cos θ_light|) = dist³ / (A |−d·n|).
-  out.pdf = select * distance2 * distance / (e.area * std::fabs(d_cos_light));
-  return std::isfinite(out.pdf) && out.pdf > 0.0f;
+  EmitterPoint<float> at;
+  if (e.kind == Emitter::Kind::Triangle) {
+    at = triangle_point(u.x, u.y, e.p0, e.p1, e.p2, e.normal);
+  } else if (sphere_cone_applies(e.center, e.radius, from)) {
+    const ConeSample<float> cone =
+        sphere_cone_sample(u.x, u.y, from, e.center, e.radius, e.two_sided, select);
+    out.point = cone.at.point;
+    out.point_error = cone.at.error;
+    out.normal = cone.at.normal;
+    out.wi = cone.direction.wi;
+    out.pdf = cone.direction.pdf;
+    return cone.direction.valid;
+  } else {
+    at.normal = sampling::uniform_sphere(u);
+    at.point = e.center + e.radius * at.normal;
+    at.error = sphere_point_error(at.point);
+  }
+  out.point = at.point;
+  out.point_error = at.error;
+  out.normal = at.normal;
+  const DirectionSample<float> direction =
+      area_sample_direction(from, at, e.two_sided, e.area, select);
+  out.wi = direction.wi;
+  out.pdf = direction.pdf;
+  return direction.valid;
 }
 
 float LightSampler::sphere_pdf(const Emitter& e, const vec3& from, const vec3& point,
                                const vec3& normal) const {
-  const vec3 to_center = e.center - from;
-  const float distance2 = glm::dot(to_center, to_center);
-  const float radius2 = e.radius * e.radius;
-  if (distance2 <= radius2 * (1.0f + kSphereInsideTolerance)) {
+  if (!sphere_cone_applies(e.center, e.radius, from)) {
     const vec3 d = point - from;
     const float cos_light = std::fabs(glm::dot(glm::normalize(d), normal));
     return cos_light > 0.0f ? glm::dot(d, d) / (e.area * cos_light) : 0.0f;
   }
-  const float cos_theta_max = safe_sqrt(1.0f - radius2 / distance2);
+  const vec3 to_center = e.center - from;
+  const float cos_theta_max =
+      safe_sqrt(1.0f - e.radius * e.radius / glm::dot(to_center, to_center));
   return sampling::uniform_cone_pdf(cos_theta_max);
 }
 

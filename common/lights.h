@@ -5,7 +5,8 @@
 // chosen with probability proportional to its emitted power, then a point on it:
 //   triangles: uniform by area, converted to solid angle by dist² / |cos θ_light|;
 //   spheres:   uniformly inside the cone the sphere subtends when the shading point is
-//              outside (pbrt-v4 §6.2.4), uniformly by area when it is on or inside it;
+//              outside (pbrt-v4 §6.2.4), uniformly by area when it is on or inside it
+//              (light_sample_geometry.h);
 //   point and directional lights: their single direction (Dirac deltas).
 // The constant background is not sampled here; paths that escape collect it.
 #pragma once
@@ -62,15 +63,11 @@ class LightSampler {
   }
   // The cumulative selection probabilities, one per light, the last exactly 1.
   const std::vector<float>& cumulative_probabilities() const { return cdf_; }
-  // The emitting triangle that light `light` (from `pick`) is, or nullptr for any other kind
-  // of light: with selection_probability, what `sample` uses to sample it (the path tracer's
-  // four-lane kernel does the triangle case itself).
-  const Emitter* triangle_emitter(size_t light) const {
-    const Entry& entry = lights_[light];
-    if (entry.kind != Kind::Emitter) return nullptr;
-    const Emitter& e = view_.emitters()[entry.index];
-    return e.kind == Emitter::Kind::Triangle ? &e : nullptr;
-  }
+  // The emitter that light `light` (from `pick`) is, when `sample` samples it from `from`
+  // by one of the bodies in light_sample_geometry.h that the path tracer's four-lane kernel
+  // shares: a triangle (by area), or a sphere that `from` is outside of (by its cone).
+  // nullptr for every other light, and for a sphere seen from on or inside it.
+  const Emitter* lane_emitter(size_t light, const vec3& from) const;
 
  private:
   float sphere_pdf(const Emitter& e, const vec3& from, const vec3& point, const vec3& normal) const;

@@ -63,23 +63,4 @@ inline float safe_sqrt(float x) {
   return std::sqrt(std::max(0.0f, x));  // NaN → 0 as well
 }
 
-// Orthonormal frame around a unit normal n (local z). Duff et al., "Building an Orthonormal
-// Basis, Revisited", JCGT 6(1), 2017: branchless and continuous except at n.z = -0 / +0.
-struct Frame {
-  vec3 s, t, n;
-
-  explicit Frame(const vec3& normal) : n(normal) {
-    const float sign = std::copysign(1.0f, normal.z);
-    const float a = -1.0f / (sign + normal.z);
-    const float b = normal.x * normal.y * a;
-    s = vec3(1.0f + sign * normal.x * normal.x * a, sign * b, -sign * normal.x);
-    t = vec3(b, sign + normal.y * normal.y * a, -normal.y);
-  }
-
-  vec3 to_local(const vec3& v) const {
-    return vec3(glm::dot(v, s), glm::dot(v, t), glm::dot(v, n));
-  }
-  vec3 to_world(const vec3& v) const { return s * v.x + t * v.y + n * v.z; }
-};
-
 }  // namespace gibench

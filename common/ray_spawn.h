@@ -13,6 +13,7 @@
 
 #include <cmath>
 
+#include "common/lane_math.h"
 #include "common/math.h"
 #include "common/ray.h"
 
@@ -26,14 +27,21 @@ constexpr float gamma_bound(int n) {
 }
 
 // Error bound of p = b0·p0 + b1·p1 + b2·p2 (barycentric interpolation): γ7 Σ|b_i p_i|
-// (pbrt-v4 §6.8.4).
+// (pbrt-v4 §6.8.4). One lane or four (lane_math.h).
+template <class F, class V>
+inline V barycentric_point_error(F b0, F b1, F b2, const V& p0, const V& p1, const V& p2) {
+  using namespace lane;
+  return splat<F>(gamma_bound(7)) * (abs(b0 * p0) + abs(b1 * p1) + abs(b2 * p2));
+}
 inline vec3 barycentric_point_error(const vec3& b, const vec3& p0, const vec3& p1, const vec3& p2) {
-  return gamma_bound(7) * (glm::abs(b.x * p0) + glm::abs(b.y * p1) + glm::abs(b.z * p2));
+  return barycentric_point_error(b.x, b.y, b.z, p0, p1, p2);
 }
 
 // Error bound of a point re-projected onto a sphere, c + r·(p − c)/|p − c|: γ5 |p|.
-inline vec3 sphere_point_error(const vec3& p) {
-  return gamma_bound(5) * glm::abs(p);
+template <class V>
+inline V sphere_point_error(const V& p) {
+  using namespace lane;
+  return splat<decltype(p.x)>(gamma_bound(5)) * abs(p);
 }
 
 // Error bound after an affine transform p' = M p + t of a point p with error `error`
@@ -52,33 +60,53 @@ inline vec3 transformed_point_error(const mat4& m, const vec3& p, const vec3& er
 // relative to the magnitudes of the whole computation, so a plane at y = 0 whose hit point
 // has an exact y (and a zero y-error) can still be re-hit at t ≈ 0. The bound is therefore
 // made isotropic, its largest component applied along every axis.
-inline vec3 offset_ray_origin(const vec3& p, const vec3& error, const vec3& n,
-                              const vec3& towards) {
-  const float d = glm::dot(glm::abs(n), vec3(max_component(error)));
-  vec3 offset = d * n;
-  if (glm::dot(towards, n) < 0.0f) offset = -offset;
-  vec3 origin = p + offset;
+//
+// One body for one lane (vec3) and four (simd4::V3), lane_math.h.
+template <class V>
+inline V offset_ray_origin(const V& p, const V& error, const V& n, const V& towards) {
+  using namespace lane;
+  using F = decltype(p.x);
+  const F bound = max_component(error);
+  const F d = dot(abs(n), V{bound, bound, bound});
+  const V along = d * n;
+  const V offset = select(dot(towards, n) < splat<F>(0.0f), -along, along);
+  const V origin = p + offset;
   // Selects rather than branches: the signs of the offset's components change from hit to
   // hit (which wall, which side), so jumps on them would be mispredicted.
-  for (int i = 0; i < 3; ++i) {
-    const float up = next_float_up(origin[i]), down = next_float_down(origin[i]);
-    origin[i] = offset[i] > 0.0f ? up : (offset[i] < 0.0f ? down : origin[i]);
-  }
-  return origin;
+  const auto step_away = [](F o, F off) {
+    const F up = next_float_up(o), down = next_float_down(o);
+    return select(off > splat<F>(0.0f), up, select(off < splat<F>(0.0f), down, o));
+  };
+  return V{step_away(origin.x, offset.x), step_away(origin.y, offset.y),
+           step_away(origin.z, offset.z)};
 }
 
 // Shadow rays stop this fraction short of their target: Embree does not guarantee hits
 // exactly at tfar, and the target point itself lies on (or is offset from) a surface.
 inline constexpr float kShadowRayShortening = 1e-4f;
 
-// The segment from `origin` towards `target`, stopping just short of it.
+// The segment from `origin` towards `target`, stopping just short of it: its unit direction
+// and length t_max. One lane or four (lane_math.h).
+template <class V>
+struct Segment {
+  V direction;
+  decltype(V::x) t_max;
+};
+template <class V>
+inline Segment<V> segment_between(const V& origin, const V& target) {
+  using namespace lane;
+  using F = decltype(origin.x);
+  const V d = target - origin;
+  const F distance = sqrt(dot(d, d));  // glm::length
+  return {d * (splat<F>(1.0f) / distance), distance * splat<F>(1.0f - kShadowRayShortening)};
+}
+
 inline void ray_between(const vec3& origin, const vec3& target, Ray& out) {
+  const Segment<vec3> segment = segment_between(origin, target);
   out.origin = origin;
-  const vec3 d = target - origin;
-  const float distance = glm::length(d);
-  out.direction = d * (1.0f / distance);
+  out.direction = segment.direction;
   out.t_min = 0.0f;
-  out.t_max = distance * (1.0f - kShadowRayShortening);
+  out.t_max = segment.t_max;
 }
 
 inline Ray ray_between(const vec3& origin, const vec3& target) {

@@ -20,11 +20,22 @@
 #include <cmath>
 #include <cstdint>
 
+// D4's functions pass 32-byte vectors by value, which GCC notes would change the ABI between
+// builds with and without AVX; they are all inline, so no such call crosses a library
+// boundary.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace gibench::simd4 {
 
 typedef float F4 __attribute__((vector_size(16)));        // four floats
 typedef int32_t I4 __attribute__((vector_size(16)));      // four lane masks (0 or −1) or ints
 typedef uint32_t Bits4 __attribute__((vector_size(16)));  // four floats' bit patterns
+// Four doubles and their lane masks, for the steps the scalar code takes in double (the
+// ray-sphere quadratic). 32 bytes: without AVX, GCC splits each operation into two SSE2
+// halves, which round exactly as scalar double code does.
+typedef double D4 __attribute__((vector_size(32)));
+typedef int64_t L4 __attribute__((vector_size(32)));
 
 inline F4 splat(float v) {
   return F4{v, v, v, v};
@@ -43,6 +54,10 @@ inline F4 select(I4 mask, F4 a, F4 b) {
 }
 inline I4 select(I4 mask, I4 a, I4 b) {
   return (mask & a) | (~mask & b);
+}
+
+inline D4 select(L4 mask, D4 a, D4 b) {
+  return mask ? a : b;
 }
 
 inline F4 sqrt(F4 v) {  // correctly rounded, as std::sqrt
@@ -89,33 +104,84 @@ inline F4 next_float_down(F4 v) {
   return select(v == splat(0.0f), splat(-0x1p-149f), from_bits(stepped));
 }
 
-// Three F4s: four 3-vectors, one per lane, with glm's component-wise rounding: a dot product
-// is (x·x' + y·y') + z·z', as glm evaluates it.
-struct V3 {
-  F4 x, y, z;
+inline D4 sqrt(D4 v) {  // correctly rounded, lane by lane
+  return D4{std::sqrt(v[0]), std::sqrt(v[1]), std::sqrt(v[2]), std::sqrt(v[3])};
+}
+inline D4 copysign(D4 magnitude, D4 sign) {  // std::copysign
+  const uint64_t s = 0x8000000000000000u;
+  typedef uint64_t Bits4d __attribute__((vector_size(32)));
+  const Bits4d sign_bits = Bits4d{s, s, s, s};
+  return reinterpret_cast<D4>((reinterpret_cast<Bits4d>(magnitude) & ~sign_bits) |
+                              (reinterpret_cast<Bits4d>(sign) & sign_bits));
+}
+// Exact float → double, and double → float rounded to nearest, as static_cast.
+inline D4 widen(F4 v) {
+  return __builtin_convertvector(v, D4);
+}
+inline F4 narrow(D4 v) {
+  return __builtin_convertvector(v, F4);
+}
+inline I4 narrow(L4 mask) {
+  return __builtin_convertvector(mask, I4);
+}
+
+// std::fmax / std::fmin: the other operand where one is NaN. Used only for clamps against
+// ±1, so the sign of a zero result (which the C standard leaves open) never arises.
+inline F4 fmax(F4 a, F4 b) {
+  return select(a != a, b, select(b != b, a, select(a < b, b, a)));
+}
+inline F4 fmin(F4 a, F4 b) {
+  return select(a != a, b, select(b != b, a, select(b < a, b, a)));
+}
+
+// std::cos / std::sin lane by lane: the library's own results, so no polynomial of ours has
+// to match its bits.
+inline F4 cos(F4 v) {
+  return F4{std::cos(v[0]), std::cos(v[1]), std::cos(v[2]), std::cos(v[3])};
+}
+inline F4 sin(F4 v) {
+  return F4{std::sin(v[0]), std::sin(v[1]), std::sin(v[2]), std::sin(v[3])};
+}
+
+// Three lane vectors: four 3-vectors, one per lane, with glm's component-wise rounding: a
+// dot product is (x·x' + y·y') + z·z', as glm evaluates it.
+template <class T>
+struct Lanes3 {
+  T x, y, z;
 };
-inline V3 operator+(const V3& a, const V3& b) {
+using V3 = Lanes3<F4>;  // four vec3
+using D3 = Lanes3<D4>;  // four dvec3
+
+template <class T>
+inline Lanes3<T> operator+(const Lanes3<T>& a, const Lanes3<T>& b) {
   return {a.x + b.x, a.y + b.y, a.z + b.z};
 }
-inline V3 operator-(const V3& a, const V3& b) {
+template <class T>
+inline Lanes3<T> operator-(const Lanes3<T>& a, const Lanes3<T>& b) {
   return {a.x - b.x, a.y - b.y, a.z - b.z};
 }
-inline V3 operator-(const V3& a) {
+template <class T>
+inline Lanes3<T> operator-(const Lanes3<T>& a) {
   return {-a.x, -a.y, -a.z};
 }
-inline V3 operator*(const V3& a, const V3& b) {
+template <class T>
+inline Lanes3<T> operator*(const Lanes3<T>& a, const Lanes3<T>& b) {
   return {a.x * b.x, a.y * b.y, a.z * b.z};
 }
-inline V3 operator*(F4 s, const V3& a) {
+template <class T>
+inline Lanes3<T> operator*(T s, const Lanes3<T>& a) {
   return {s * a.x, s * a.y, s * a.z};
 }
-inline V3 operator*(const V3& a, F4 s) {
+template <class T>
+inline Lanes3<T> operator*(const Lanes3<T>& a, T s) {
   return {a.x * s, a.y * s, a.z * s};
 }
-inline V3 operator/(const V3& a, F4 s) {
+template <class T>
+inline Lanes3<T> operator/(const Lanes3<T>& a, T s) {
   return {a.x / s, a.y / s, a.z / s};
 }
-inline F4 dot(const V3& a, const V3& b) {
+template <class T>
+inline T dot(const Lanes3<T>& a, const Lanes3<T>& b) {
   return a.x * b.x + a.y * b.y + a.z * b.z;
 }
 inline V3 abs(const V3& a) {
@@ -124,8 +190,16 @@ inline V3 abs(const V3& a) {
 inline V3 select(I4 mask, const V3& a, const V3& b) {
   return {select(mask, a.x, b.x), select(mask, a.y, b.y), select(mask, a.z, b.z)};
 }
+inline D3 select(L4 mask, const D3& a, const D3& b) {
+  return {select(mask, a.x, b.x), select(mask, a.y, b.y), select(mask, a.z, b.z)};
+}
 inline F4 max_component(const V3& v) {  // math.h's max_component
   return max(v.x, max(v.y, v.z));
 }
+inline D3 widen(const V3& v) {
+  return {widen(v.x), widen(v.y), widen(v.z)};
+}
 
 }  // namespace gibench::simd4
+
+#pragma GCC diagnostic pop

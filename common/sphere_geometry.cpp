@@ -2,34 +2,18 @@
 
 #include <cmath>
 
+#include "common/ray_sphere.h"
 #include "common/user_geometry.h"
 
 namespace gibench {
 
 std::optional<SphereRoots> intersect_sphere(const Sphere& sphere, const vec3& origin,
                                             const vec3& direction) {
-  const glm::dvec3 d(direction);
-  const glm::dvec3 f = glm::dvec3(origin) - glm::dvec3(sphere.center);
-  const double r = sphere.radius;
-  const double a = glm::dot(d, d);
-  const double b = -glm::dot(f, d);  // half of the usual −b
-  // |f + (b/a)·d|² is the squared distance from the centre to the ray's closest point;
-  // r² minus it is the discriminant divided by a, free of the catastrophic cancellation of
-  // b² − a·c when the ray starts far away.
-  const glm::dvec3 closest = f + (b / a) * d;
-  const double discriminant = a * (r * r - glm::dot(closest, closest));
-  if (discriminant < 0.0) return std::nullopt;
-  const double c = glm::dot(f, f) - r * r;
-  const double q = b + std::copysign(std::sqrt(discriminant), b);
-  double t0, t1;
-  if (q == 0.0) {
-    t0 = t1 = 0.0;
-  } else {
-    t0 = c / q;
-    t1 = q / a;
-  }
-  if (t0 > t1) std::swap(t0, t1);
-  return SphereRoots{t0, t1};
+  const RaySphereQuadratic<float> quadratic =
+      ray_sphere_quadratic(sphere.center, sphere.radius, origin, direction);
+  if (!quadratic.hit) return std::nullopt;
+  const RaySphereRoots<float> roots = ray_sphere_roots(quadratic);
+  return SphereRoots{roots.t0, roots.t1};
 }
 
 namespace {

@@ -14,11 +14,9 @@ namespace gibench {
 // must outlive the geometry. The hit's Ng is the unnormalised outward normal p − c.
 RTCGeometry create_sphere_geometry(RTCDevice device, const Sphere* sphere);
 
-// Both roots t0 ≤ t1 of the ray-sphere quadratic, or nothing when the ray misses.
-// Computed in double with the cancellation-free form of Haines et al., "Precision
-// Improvements for Ray/Sphere Intersection", Ray Tracing Gems (2019), ch. 7: the
-// discriminant from the perpendicular distance of the centre to the ray, and the smaller
-// root via c/q. `direction` need not be unit length (instanced rays are not).
+// Both roots t0 ≤ t1 of the ray-sphere quadratic, or nothing when the ray misses: in double,
+// free of cancellation (ray_sphere.h, which the path tracer's four-lane kernel shares).
+// `direction` need not be unit length (instanced rays are not).
 struct SphereRoots {
   double t0, t1;
 };

@@ -51,6 +51,7 @@
 #include <string>
 #include <vector>
 
+#include "common/frame.h"
 #include "common/math.h"
 #include "common/rng.h"
 #include "common/statistics.h"

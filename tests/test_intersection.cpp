@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "common/accel.h"
+#include "common/frame.h"
 #include "common/ray_spawn.h"
 #include "common/sphere_geometry.h"
 #include "common/torus_geometry.h"

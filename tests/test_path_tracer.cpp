@@ -212,13 +212,23 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 }
 
 // advance() moves a tile's paths together, one vertex per step, through Embree stream calls,
-// and shades diffuse vertices lit by emitting triangles four at a time in SSE lanes
-// (diffuse_vertices_x4.cpp); radiance() traces one path alone with single-ray queries and
-// the scalar steps. Both compute the same thing in the same order, so every pixel's sums must
-// agree bit for bit. The cases cover the four-lane kernel's branches: mirror and glass
-// spheres (user geometry traced in packets, paths that skip the kernel), a point light beside
-// an emitting quad (lanes mixed with scalar light samples) with instances, two-sided
-// emitters, no Russian roulette, and a bounce limit; each 40×24 film has partial tiles.
+// and shades diffuse vertices lit by emitting triangles or spheres four at a time in SSE lanes
+// (diffuse_vertices_x4.cpp, the templates of light_sample_geometry.h and sampling.h
+// instantiated for simd4's F4); radiance() traces one path alone with single-ray queries and
+// the scalar steps (the same templates for float). Both compute the same thing in the same
+// order, so every pixel's sums must agree bit for bit. The cases cover the four-lane kernel's
+// branches: mirror and glass spheres (user geometry traced in packets, paths that skip the
+// kernel), a point light beside an emitting quad (lanes mixed with scalar light samples) with
+// instances, two-sided emitters, no Russian roulette, a bounce limit, and sphere lights
+// sampled by their cone (glass-table's one small sphere, glossy-plates' four, one-sided and
+// two-sided); each 40×24 film has partial tiles.
+//
+// Mutations of the four-lane code alone, each of which failed the three sphere-lit cases and
+// passed the others: simd4::cos one ulp up in lane 0 (the cone's azimuth); simd4's
+// select(L4, D4, D4) inverted (the ray-sphere roots' order, so the far root); narrow(L4)
+// always true (the rim-miss tangent fallback never taken: misses by rounding do occur here).
+// Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed the two one-sided
+// sphere cases.
 struct WavefrontCase {
   const char* name;
   const char* scene;
@@ -283,7 +293,13 @@ INSTANTIATE_TEST_SUITE_P(
                                     "cornell-box.json",
                                     {{"russian_roulette", "false"}},
                                     true},
-                      WavefrontCase{"BounceLimitTwo", "cornell-box.json", {{"max_bounces", "2"}}}),
+                      WavefrontCase{"BounceLimitTwo", "cornell-box.json", {{"max_bounces", "2"}}},
+                      WavefrontCase{"GlassTableSphereLight", "glass-table.json", {}},
+                      WavefrontCase{"GlossyPlatesFourSphereLights", "glossy-plates.json", {}},
+                      WavefrontCase{"TwoSidedSphereLightNoRoulette",
+                                    "glass-table.json",
+                                    {{"russian_roulette", "false"}},
+                                    true}),
     [](const ::testing::TestParamInfo<WavefrontCase>& param) { return param.param.name; });
 
 }  // namespace

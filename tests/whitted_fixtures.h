@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "algorithms/whitted/whitted_ray_tracer.h"
+#include "common/frame.h"
 #include "common/scene_loader.h"
 #include "scene_builders.h"
 

@@ -117,13 +117,10 @@ bool PathTracer::sample_light(PathState& path, const vec3& wo, const SurfaceHit&
   }
   ++counters.shadow_rays;
   const float cos_theta = std::fabs(glm::dot(light.wi, hit.shading_normal));
-  // The estimate f L cosθ w / p_light with the power heuristic's w = p_light² / (p_light² +
-  // p_bsdf²) folded in: cosθ p_light / (p_light² + p_bsdf²), one division instead of two.
-  float scale = cos_theta / light.pdf;
-  if (!light.is_delta) {
-    const float pdf_bsdf = bsdf_pdf(hit, wo, light.wi);
-    scale = cos_theta * light.pdf / (light.pdf * light.pdf + pdf_bsdf * pdf_bsdf);
-  }
+  // The estimate f L cosθ w / p_light, the power heuristic's w folded in (sampling.h).
+  const float scale = light.is_delta ? cos_theta / light.pdf
+                                     : sampling::light_sample_mis_factor(
+                                           cos_theta, light.pdf, bsdf_pdf(hit, wo, light.wi));
   path.shadow_contribution = path.throughput * f * light.radiance * scale;
   return true;
 }
@@ -185,10 +182,10 @@ bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const
                                    DiffuseLane& lane) const {
   if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return false;
   // The draws of sample_light (u_select, u_light) and scatter (u_lobe, u_direction, then the
-  // roulette's), on a copy until the light is known to be a triangle.
+  // roulette's), on a copy until the light is known to be one the lanes sample.
   Sampler sampler = path.sampler;
   const size_t light = lights_->pick(sampler.next_1d());
-  lane.light = lights_->triangle_emitter(light);
+  lane.light = lights_->lane_emitter(light, hit.position);
   if (!lane.light) return false;
   lane.light_probability = lights_->selection_probability(light);
   lane.u_light = sampler.next_2d();
@@ -237,8 +234,9 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
     // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
     // already read.
-    // Diffuse vertices lit by emitting triangles wait in lanes and are shaded four at a time
-    // (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its wo.
+    // Diffuse vertices lit by emitting triangles or spheres wait in lanes, one queue per kind
+    // of emitter, and are shaded four at a time (shade_diffuse_x4); their next rays also go
+    // to slots ≤ k, as each keeps its wo.
     StepOutput out;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
@@ -247,10 +245,12 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
       const vec3 wo = -batch.rays[k].direction;
       bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
-        DiffuseLane& lane = batch.lanes[batch.waiting];
-        if (take_diffuse_lane(path, *hit, wo, lane)) {
-          lane.path = i;
-          if (++batch.waiting == kLanes) shade_diffuse_x4(batch, out, counters);
+        DiffuseLane candidate;
+        if (take_diffuse_lane(path, *hit, wo, candidate)) {
+          candidate.path = i;
+          DiffuseLanes& queue = batch.diffuse[static_cast<size_t>(candidate.light->kind)];
+          queue.lanes[queue.waiting] = candidate;
+          if (++queue.waiting == kLanes) shade_diffuse_x4(batch, queue, out, counters);
           continue;
         }
         if (sample_light(path, wo, *hit, batch.shadow_rays[out.shadows], counters))
@@ -263,7 +263,8 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
         batch.ended.push_back(i);
       }
     }
-    if (batch.waiting > 0) shade_diffuse_x4(batch, out, counters);
+    for (DiffuseLanes& queue : batch.diffuse)
+      if (queue.waiting > 0) shade_diffuse_x4(batch, queue, out, counters);
     const size_t shadows = out.shadows;
 
     // Shadow test: one stream call for every light sample of this step.

@@ -22,12 +22,13 @@
 // "wavefront" order of Laine, Karras & Aila 2013, "Megakernels Considered Harmful", on the
 // CPU. On cornell-box the camera-ray packets run about 3× and the shadow-ray streams about
 // 1.3–1.6× the single-ray rate (docs/performance.md). Within the shading loop, diffuse
-// vertices whose light sample falls on an emitting triangle (nearly all of them in the
-// Cornell scenes) wait in lanes and are shaded four at a time in SSE registers
-// (diffuse_vertices_x4.cpp); the rest take the scalar steps. A path's arithmetic is the same
-// as tracing it alone (`radiance` runs the scalar steps with single-ray queries), and so is
-// every sample on the film, bit for bit, except where a ray meets an edge shared by two
-// triangles exactly: Embree's packet and single-ray kernels may then report different
+// vertices whose light sample falls on an emitting triangle or on a sphere seen from outside
+// (nearly all of them in the Cornell and sphere-lit scenes) wait in lanes and are shaded
+// four at a time in SSE registers (diffuse_vertices_x4.cpp), by the same template bodies as
+// the scalar steps (common/lane_math.h); the rest take the scalar steps. A path's arithmetic
+// is the same as tracing it alone (`radiance` runs the scalar steps with single-ray
+// queries), and so is every sample on the film, bit for bit, except where a ray meets an edge
+// shared by two triangles exactly: Embree's packet and single-ray kernels may then report different
 // triangles.
 #pragma once
 
@@ -84,9 +85,9 @@ class PathTracer final : public Algorithm {
     // when the ray is not blocked.
     Color shadow_contribution{0.0f};
   };
-  // A diffuse vertex whose light sample falls on an emitting triangle (the common case),
-  // with its random numbers drawn, waiting to be shaded with three others by
-  // `shade_diffuse_x4`.
+  // A diffuse vertex whose light sample falls on an emitting triangle or on a sphere seen
+  // from outside (LightSampler::lane_emitter), with its random numbers drawn, waiting to be
+  // shaded with three others lit by the same kind of emitter by `shade_diffuse_x4`.
   struct DiffuseLane {
     uint32_t path = 0;  // index into the batch's paths
     const SurfaceHit* hit = nullptr;
@@ -99,6 +100,10 @@ class PathTracer final : public Algorithm {
     float eta_scale = 1.0f;  // the path's (PathState::eta_scale)
   };
   static constexpr size_t kLanes = 4;
+  struct DiffuseLanes {
+    std::array<DiffuseLane, kLanes> lanes;
+    size_t waiting = 0;
+  };
 
   // One tile's paths for one sample index, and the buffers of the stream calls that advance
   // them; kept per tile so that no step allocates once the first pass has sized them.
@@ -119,9 +124,8 @@ class PathTracer final : public Algorithm {
     std::vector<uint32_t> shadow_paths;
     std::vector<uint8_t> blocked;
     std::vector<RTCRay> shadow_scratch;
-    // Diffuse vertices waiting for a full set of lanes.
-    std::array<DiffuseLane, kLanes> lanes;
-    size_t waiting = 0;
+    // Diffuse vertices waiting for a full set of lanes, by Emitter::Kind of their light.
+    std::array<DiffuseLanes, 2> diffuse;
   };
   // Where the shading loop writes what a vertex produced: the step's shadow rays and next
   // rays so far.
@@ -143,15 +147,17 @@ class PathTracer final : public Algorithm {
                     PathCounters& counters) const;
   bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
                PathCounters& counters) const;
-  // When `path` is at a diffuse vertex whose light sample would pick an emitting triangle,
+  // When `path` is at a diffuse vertex whose light sample would pick a light the lanes
+  // sample (LightSampler::lane_emitter),
   // draws the vertex's random numbers (in the order sample_light and scatter draw them) into
   // `lane` and returns true; otherwise leaves the path untouched for those two steps.
   bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
                          DiffuseLane& lane) const;
-  // sample_light and scatter for batch.lanes[0, batch.waiting), four lanes at a time in SSE
+  // sample_light and scatter for queue.lanes[0, queue.waiting), four lanes at a time in SSE
   // registers, with the same arithmetic lane by lane (diffuse_vertices_x4.cpp); writes the
-  // shadow rays and next rays at `out` and empties the lanes.
-  void shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
+  // shadow rays and next rays at `out` and empties the queue.
+  void shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOutput& out,
+                        PathCounters& counters) const;
   // Runs every path of the batch to its end and adds each to its pixel.
   void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
 

@@ -25,6 +25,7 @@
 #include <string_view>
 
 #include "common/accel.h"
+#include "common/frame.h"
 #include "common/rng.h"
 
 namespace gibench::whitted {

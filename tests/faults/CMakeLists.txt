@@ -38,6 +38,9 @@ file(CONFIGURE OUTPUT ${generated}/roulette_fault_path_tracer.h CONTENT "${heade
 add_library(gibench_faults STATIC fault_algorithms.cpp ${generated}/roulette_fault_path_tracer.cpp
                                   ${generated}/roulette_fault_diffuse_vertices_x4.cpp)
 target_include_directories(gibench_faults PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# As for the production kernel (algorithms/CMakeLists.txt): its inline double lanes.
+set_source_files_properties(${generated}/roulette_fault_diffuse_vertices_x4.cpp
+                            PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_link_libraries(gibench_faults PUBLIC gibench_harness PRIVATE gibench_warnings)
 
 # ---------------------------------------------------------------- faults in the real binary
@@ -139,8 +142,8 @@ gibench_add_fault(NAME light_selection_pdf SOURCE common/lights.cpp
   REPLACEMENT "    probability_.push_back(1.03f * static_cast<float>(p / total));"
   EXPECT path-furnace:image_mean path-cornell-box:block_means)
 gibench_add_fault(NAME light_area_pdf SOURCE common/lights.cpp
-  LINE "  out.pdf = select * distance2 * distance / (e.area * std::fabs(d_cos_light));"
-  REPLACEMENT "  out.pdf = 1.03f * select * distance2 * distance / (e.area * std::fabs(d_cos_light));"
+  LINE "  out.pdf = direction.pdf;"
+  REPLACEMENT "  out.pdf = 1.03f * direction.pdf;"
   EXPECT sppm-cornell-box:block_means)
 gibench_add_fault(NAME film_sample_weight SOURCE common/film.cpp
   LINE "    p.sum[c] += v;"

@@ -1,0 +1,170 @@
+// The arithmetic that gibench's generic math is written in, for one lane (float, vec3,
+// bool) and for four (simd4.h's F4, V3, I4), so that one template body serves the scalar
+// code and the four-lane kernels and gives both the same bits (docs/performance.md, "Four
+// lanes, one source").
+//
+// A template body brings these names in with `using namespace lane;` and is written in the
+// scalar code's order of operations. It may not branch on a number: a condition becomes a
+// mask (bool or I4, combined with &&, || and !, which GCC defines lane by lane for vector
+// masks), and `select(mask, a, b)` takes mask ? a : b. Both sides of a select are computed,
+// so a scalar instance computes what its old early return skipped; where that cost matters,
+// the scalar caller tests the mask first.
+//
+// The scalar overloads are the library functions the scalar code always called (std::max is
+// `a < b ? b : a`, whose NaN and signed-zero cases simd4.h's max copies), so instantiating a
+// template for float changes no bit of the scalar code.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <type_traits>
+#include <utility>
+
+#include "common/math.h"
+#include "common/simd4.h"
+
+namespace gibench::lane {
+
+// The vector and mask types that go with a number type.
+template <class F>
+struct Types;
+template <>
+struct Types<float> {
+  using Vec3 = vec3;
+  using Mask = bool;
+  using Double = double;
+  using DVec3 = dvec3;
+  using DMask = bool;
+};
+template <>
+struct Types<simd4::F4> {
+  using Vec3 = simd4::V3;
+  using Mask = simd4::I4;
+  using Double = simd4::D4;
+  using DVec3 = simd4::D3;
+  using DMask = simd4::L4;
+};
+template <class F>
+using Vec3Of = typename Types<F>::Vec3;
+template <class F>
+using MaskOf = typename Types<F>::Mask;
+template <class F>
+using DoubleOf = typename Types<F>::Double;
+template <class F>
+using DVec3Of = typename Types<F>::DVec3;
+template <class F>
+using DMaskOf = typename Types<F>::DMask;
+
+// A constant in every lane (exact: every constant passed is a float or a double already).
+template <class T>
+inline T splat(double v) {
+  if constexpr (std::is_floating_point_v<T>) {
+    return static_cast<T>(v);
+  } else {
+    using Element = std::remove_reference_t<decltype(std::declval<T>()[0])>;
+    const Element e = static_cast<Element>(v);
+    return T{e, e, e, e};
+  }
+}
+
+// ---- One lane.
+inline float select(bool mask, float a, float b) {
+  return mask ? a : b;
+}
+inline double select(bool mask, double a, double b) {
+  return mask ? a : b;
+}
+inline vec3 select(bool mask, const vec3& a, const vec3& b) {
+  return mask ? a : b;
+}
+inline dvec3 select(bool mask, const dvec3& a, const dvec3& b) {
+  return mask ? a : b;
+}
+inline float sqrt(float v) {
+  return std::sqrt(v);
+}
+inline double sqrt(double v) {
+  return std::sqrt(v);
+}
+inline float abs(float v) {
+  return std::fabs(v);
+}
+inline float max(float a, float b) {
+  return std::max(a, b);
+}
+inline float min(float a, float b) {
+  return std::min(a, b);
+}
+inline float fmax(float a, float b) {
+  return std::fmax(a, b);
+}
+inline float fmin(float a, float b) {
+  return std::fmin(a, b);
+}
+inline float cos(float v) {
+  return std::cos(v);
+}
+inline float sin(float v) {
+  return std::sin(v);
+}
+inline float copysign_one(float v) {
+  return std::copysign(1.0f, v);
+}
+inline double copysign(double magnitude, double sign) {
+  return std::copysign(magnitude, sign);
+}
+inline bool is_finite(float v) {
+  return std::isfinite(v);
+}
+inline double widen(float v) {
+  return v;
+}
+inline dvec3 widen(const vec3& v) {
+  return dvec3(v);
+}
+inline float narrow(double v) {
+  return static_cast<float>(v);
+}
+inline bool narrow(bool mask) {
+  return mask;
+}
+using gibench::max_component;
+using gibench::next_float_down;
+using gibench::next_float_up;
+using gibench::safe_sqrt;
+using glm::dot;
+
+// ---- Four lanes.
+using simd4::abs;
+using simd4::copysign;
+using simd4::copysign_one;
+using simd4::cos;
+using simd4::dot;
+using simd4::fmax;
+using simd4::fmin;
+using simd4::is_finite;
+using simd4::max;
+using simd4::max_component;
+using simd4::min;
+using simd4::narrow;
+using simd4::next_float_down;
+using simd4::next_float_up;
+using simd4::safe_sqrt;
+using simd4::select;
+using simd4::sin;
+using simd4::sqrt;
+using simd4::widen;
+
+// ---- Written once for both.
+template <class V>
+inline auto length(const V& v) {
+  return sqrt(dot(v, v));
+}
+// glm::normalize's v · (1/√(v·v)).
+template <class V>
+inline V normalize(const V& v) {
+  using F = decltype(v.x);
+  return v * (splat<F>(1.0f) / sqrt(dot(v, v)));
+}
+
+}  // namespace gibench::lane
