@@ -1,5 +1,6 @@
 #include "common/bsdf.h"
 
+#include "common/lambertian.h"
 #include "common/microfacet_bsdf.h"
 #include "common/sampling.h"
 
@@ -41,14 +42,9 @@ float adjoint_shading_factor(const SurfaceHit& hit, const vec3& wo, const vec3& 
 
 namespace {
 
-// The geometric normal flipped to wo's side, and the shading normal flipped with it.
-struct SidedNormals {
-  vec3 geometric, shading;
-};
-SidedNormals normals_towards(const SurfaceHit& hit, const vec3& wo) {
-  const bool front = glm::dot(wo, hit.geometric_normal) >= 0.0f;
-  return front ? SidedNormals{hit.geometric_normal, hit.shading_normal}
-               : SidedNormals{-hit.geometric_normal, -hit.shading_normal};
+// Both normals flipped to wo's side (lambertian.h).
+SidedNormals<vec3> normals_towards(const SurfaceHit& hit, const vec3& wo) {
+  return gibench::normals_towards(wo, hit.geometric_normal, hit.shading_normal);
 }
 
 // A glossy material seen from wo, in the local frame of the shading normal on wo's side
@@ -56,12 +52,12 @@ SidedNormals normals_towards(const SurfaceHit& hit, const vec3& wo) {
 // so a direction on the wrong geometric side of its lobe carries nothing.
 struct GlossyFrame {
   Frame frame;
-  SidedNormals n;
+  SidedNormals<vec3> n;
   vec3 wo_local;
   float eta = 1.0f;  // rough dielectric: n_far / n_near for wo's side
 };
 GlossyFrame glossy_frame(const SurfaceHit& hit, const vec3& wo) {
-  const SidedNormals n = normals_towards(hit, wo);
+  const SidedNormals<vec3> n = normals_towards(hit, wo);
   const Frame frame(n.shading);
   GlossyFrame g{frame, n, frame.to_local(wo)};
   if (hit.material->kind == MaterialKind::RoughDielectric) {
@@ -91,9 +87,9 @@ Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
     return microfacet::dielectric_evaluate(g.wo_local, wi_local, material.roughness, g.eta);
   }
   if (material.kind != MaterialKind::Diffuse) return Color(0.0f);
-  const SidedNormals n = normals_towards(hit, wo);
+  const SidedNormals<vec3> n = normals_towards(hit, wo);
   // Reflection only: wi must be on wo's side of the actual surface.
-  if (glm::dot(wi, n.geometric) <= 0.0f || glm::dot(wi, n.shading) <= 0.0f) return Color(0.0f);
+  if (!lambertian_reflects(n, wi)) return Color(0.0f);
   return hit.material->albedo * kInvPi;
 }
 
@@ -108,11 +104,10 @@ float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
     return microfacet::dielectric_pdf(g.wo_local, wi_local, material.roughness, g.eta);
   }
   if (material.kind != MaterialKind::Diffuse) return 0.0f;
-  const SidedNormals n = normals_towards(hit, wo);
-  const float cos_shading = glm::dot(wi, n.shading);
+  const SidedNormals<vec3> n = normals_towards(hit, wo);
   // Zero, not negative, where wi is above the surface but below the shading hemisphere.
-  if (glm::dot(wi, n.geometric) <= 0.0f || cos_shading <= 0.0f) return 0.0f;
-  return sampling::cosine_hemisphere_pdf(cos_shading);
+  if (!lambertian_reflects(n, wi)) return 0.0f;
+  return sampling::cosine_hemisphere_pdf(glm::dot(wi, n.shading));
 }
 
 namespace {
@@ -140,14 +135,13 @@ bool sample_glossy(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, 
 bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,
                  TransportMode mode) {
   const Material& material = *hit.material;
-  const SidedNormals n = normals_towards(hit, wo);
+  const SidedNormals<vec3> n = normals_towards(hit, wo);
   switch (material.kind) {
     case MaterialKind::Diffuse: {
-      const vec3 local = sampling::cosine_hemisphere(u);
-      out.wi = Frame(n.shading).to_world(local);
-      if (glm::dot(out.wi, n.geometric) <= 0.0f) return false;
-      out.pdf = sampling::cosine_hemisphere_pdf(local.z);
-      if (out.pdf <= 0.0f) return false;
+      const LambertianSample<float> sample = lambertian_sample(u.x, u.y, n);
+      if (!sample.valid) return false;
+      out.wi = sample.wi;
+      out.pdf = sample.pdf;
       // f·cosθ/pdf = (ρ/π)·cosθ / (cosθ/π) = ρ
       out.weight = material.albedo;
       out.specular = false;

@@ -7,8 +7,8 @@
 
 #include "common/frame.h"
 #include "common/lane_math.h"
-#include "common/ray_sphere.h"
 #include "common/ray_spawn.h"
+#include "common/ray_sphere.h"
 #include "common/sampling.h"
 
 namespace gibench {

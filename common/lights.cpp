@@ -77,12 +77,8 @@ size_t LightSampler::pick(float u_select) const {
   return std::min(first_greater, lights_.size() - 1);
 }
 
-const Emitter* LightSampler::lane_emitter(size_t light, const vec3& from) const {
-  const Entry& entry = lights_[light];
-  if (entry.kind != Kind::Emitter) return nullptr;
-  const Emitter& e = view_.emitters()[entry.index];
-  if (e.kind == Emitter::Kind::Triangle) return &e;
-  return sphere_cone_applies(e.center, e.radius, from) ? &e : nullptr;
+bool LightSampler::sphere_sampled_by_cone(const Emitter& e, const vec3& from) {
+  return sphere_cone_applies(e.center, e.radius, from);
 }
 
 bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample& out) const {

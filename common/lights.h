@@ -67,9 +67,17 @@ class LightSampler {
   // by one of the bodies in light_sample_geometry.h that the path tracer's four-lane kernel
   // shares: a triangle (by area), or a sphere that `from` is outside of (by its cone).
   // nullptr for every other light, and for a sphere seen from on or inside it.
-  const Emitter* lane_emitter(size_t light, const vec3& from) const;
+  const Emitter* lane_emitter(size_t light, const vec3& from) const {
+    const Entry& entry = lights_[light];
+    if (entry.kind != Kind::Emitter) return nullptr;
+    const Emitter& e = view_.emitters()[entry.index];
+    if (e.kind == Emitter::Kind::Triangle) return &e;
+    return sphere_sampled_by_cone(e, from) ? &e : nullptr;
+  }
 
  private:
+  // sphere_cone_applies (light_sample_geometry.h) for emitter `e`.
+  static bool sphere_sampled_by_cone(const Emitter& e, const vec3& from);
   float sphere_pdf(const Emitter& e, const vec3& from, const vec3& point, const vec3& normal) const;
 
   const SceneView& view_;

@@ -1,12 +1,12 @@
 // The path tracer's most common vertex, four at a time: a diffuse surface whose light sample
 // falls on an emitting triangle or on a sphere seen from outside. `sample_light` and
 // `scatter` (path_tracer.cpp) for this case, on four lanes of SSE registers: the light
-// sample, ray offsets, cosine-weighted direction, frame and MIS factor are the very template
-// bodies the scalar code runs (light_sample_geometry.h, ray_spawn.h, sampling.h, frame.h,
-// instantiated here for simd4's F4 and V3 instead of float and vec3; lane_math.h), so each
-// lane gives the scalar code's bits. What is left here is the glue of sample_light, scatter
-// and bsdf.cpp's Lambertian branches, each branch that skips or ends a step a lane mask
-// with the scalar condition's NaN behaviour. The test
+// sample, ray offsets, Lambertian sides and sampling, frame and MIS factor are the very
+// template bodies the scalar code runs (light_sample_geometry.h, ray_spawn.h, lambertian.h,
+// sampling.h, frame.h, instantiated here for simd4's F4 and V3 instead of float and vec3;
+// lane_math.h), so each lane gives the scalar code's bits. What is left here is the glue of
+// sample_light and scatter (the estimate's product, Russian roulette), each branch that
+// skips or ends a step a lane mask with the scalar condition's NaN behaviour. The test
 // PathTracer.TileWavefrontEqualsTracingEachPathAlone compares every pixel with `radiance`,
 // which runs only the scalar code.
 //
@@ -14,6 +14,7 @@
 // one path after another (docs/performance.md's profile); four independent paths per
 // instruction fill those waits.
 #include "algorithms/path/path_tracer.h"
+#include "common/lambertian.h"
 #include "common/light_sample_geometry.h"
 #include "common/ray_spawn.h"
 #include "common/sampling.h"
@@ -69,10 +70,7 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOut
   const V3 throughput =
       gather3([&](const DiffuseLane& l) { return batch.paths[l.path].throughput; });
 
-  // bsdf.cpp's normals_towards: both normals flipped to wo's side.
-  const I4 front = simd4::dot(wo, geometric) >= kZero;
-  const V3 sided_geometric = simd4::select(front, geometric, -geometric);
-  const V3 sided_shading = simd4::select(front, shading, -shading);
+  const SidedNormals<V3> sided = normals_towards(wo, geometric, shading);
   const V3 f = albedo * splat(kInvPi);  // bsdf_evaluate's Lambertian ρ/π
 
   // ---- sample_light: LightSampler::sample's triangle or sphere-cone branch.
@@ -103,8 +101,7 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOut
   const F4 light_pdf = light.pdf;
   I4 shadow = light.valid;
   // bsdf_evaluate: zero unless wi is above both sided normals, and for a black albedo.
-  const F4 cos_shading = simd4::dot(wi, sided_shading);
-  shadow &= ~(simd4::dot(wi, sided_geometric) <= kZero) & ~(cos_shading <= kZero) & ~is_black_x4(f);
+  shadow &= lambertian_reflects(sided, wi) & ~is_black_x4(f);
   // spawn_ray_to(hit, point, normal, error) and ray_between: each end offset towards the other.
   const V3 shadow_origin =
       offset_ray_origin(position, position_error, geometric, at.point - position);
@@ -112,18 +109,17 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOut
   const Segment<V3> segment = segment_between(shadow_origin, pulled);
   // The power-heuristic-weighted estimate, as in sample_light.
   const F4 cos_theta = simd4::abs(simd4::dot(wi, shading));
-  const F4 pdf_bsdf = sampling::cosine_hemisphere_pdf(cos_shading);
+  const F4 pdf_bsdf = sampling::cosine_hemisphere_pdf(simd4::dot(wi, sided.shading));
   const F4 scale = sampling::light_sample_mis_factor(cos_theta, light_pdf, pdf_bsdf);
   const V3 contribution = throughput * f * light_radiance * scale;
 
   // ---- scatter: bsdf_sample's diffuse branch, then Russian roulette.
   const F4 v0 = gather([](const DiffuseLane& l) { return l.u_direction.x; });
   const F4 v1 = gather([](const DiffuseLane& l) { return l.u_direction.y; });
-  const V3 local = sampling::cosine_hemisphere(v0, v1);
-  const V3 next_direction = BasicFrame<V3>(sided_shading).to_world(local);
-  const F4 bsdf_pdf = sampling::cosine_hemisphere_pdf(local.z);
-  const I4 scattered = ~(simd4::dot(next_direction, sided_geometric) <= kZero) &
-                       ~(bsdf_pdf <= kZero) & ~is_black_x4(albedo);
+  const LambertianSample<F4> bounce = lambertian_sample(v0, v1, sided);
+  const V3 next_direction = bounce.wi;
+  const F4 bsdf_pdf = bounce.pdf;
+  const I4 scattered = bounce.valid & ~is_black_x4(albedo);
   const V3 weighted = throughput * albedo;
   const I4 roulette = gather_mask([](const DiffuseLane& l) { return l.roulette; });
   const F4 u_roulette = gather([](const DiffuseLane& l) { return l.u_roulette; });

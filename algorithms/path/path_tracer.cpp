@@ -178,15 +178,20 @@ Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) co
   return path.radiance;
 }
 
-bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
-                                   DiffuseLane& lane) const {
-  if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return false;
+PathTracer::DiffuseLanes* PathTracer::take_diffuse_lane(PathState& path, uint32_t index,
+                                                        const SurfaceHit& hit, const vec3& wo,
+                                                        PathBatch& batch) const {
+  if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return nullptr;
   // The draws of sample_light (u_select, u_light) and scatter (u_lobe, u_direction, then the
   // roulette's), on a copy until the light is known to be one the lanes sample.
   Sampler sampler = path.sampler;
   const size_t light = lights_->pick(sampler.next_1d());
-  lane.light = lights_->lane_emitter(light, hit.position);
-  if (!lane.light) return false;
+  const Emitter* emitter = lights_->lane_emitter(light, hit.position);
+  if (!emitter) return nullptr;
+  DiffuseLanes& queue = batch.diffuse[static_cast<size_t>(emitter->kind)];
+  DiffuseLane& lane = queue.lanes[queue.waiting];
+  lane.path = index;
+  lane.light = emitter;
   lane.light_probability = lights_->selection_probability(light);
   lane.u_light = sampler.next_2d();
   sampler.next_1d();  // u_lobe: a diffuse surface has one lobe
@@ -199,7 +204,8 @@ bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const
   path.sampler = sampler;
   lane.hit = &hit;
   lane.wo = wo;
-  return true;
+  ++queue.waiting;
+  return &queue;
 }
 
 void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const {
@@ -245,12 +251,8 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
       const vec3 wo = -batch.rays[k].direction;
       bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
-        DiffuseLane candidate;
-        if (take_diffuse_lane(path, *hit, wo, candidate)) {
-          candidate.path = i;
-          DiffuseLanes& queue = batch.diffuse[static_cast<size_t>(candidate.light->kind)];
-          queue.lanes[queue.waiting] = candidate;
-          if (++queue.waiting == kLanes) shade_diffuse_x4(batch, queue, out, counters);
+        if (DiffuseLanes* queue = take_diffuse_lane(path, i, *hit, wo, batch)) {
+          if (queue->waiting == kLanes) shade_diffuse_x4(batch, *queue, out, counters);
           continue;
         }
         if (sample_light(path, wo, *hit, batch.shadow_rays[out.shadows], counters))

@@ -147,12 +147,13 @@ class PathTracer final : public Algorithm {
                     PathCounters& counters) const;
   bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
                PathCounters& counters) const;
-  // When `path` is at a diffuse vertex whose light sample would pick a light the lanes
-  // sample (LightSampler::lane_emitter),
-  // draws the vertex's random numbers (in the order sample_light and scatter draw them) into
-  // `lane` and returns true; otherwise leaves the path untouched for those two steps.
-  bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
-                         DiffuseLane& lane) const;
+  // When `path` (batch.paths[index]) is at a diffuse vertex whose light sample would pick a
+  // light the lanes sample (LightSampler::lane_emitter), draws the vertex's random numbers
+  // (in the order sample_light and scatter draw them) into the next lane of the batch's queue
+  // for that kind of emitter and returns the queue; otherwise returns nullptr and leaves the
+  // path untouched for those two steps.
+  DiffuseLanes* take_diffuse_lane(PathState& path, uint32_t index, const SurfaceHit& hit,
+                                  const vec3& wo, PathBatch& batch) const;
   // sample_light and scatter for queue.lanes[0, queue.waiting), four lanes at a time in SSE
   // registers, with the same arithmetic lane by lane (diffuse_vertices_x4.cpp); writes the
   // shadow rays and next rays at `out` and empties the queue.
