@@ -221,19 +221,22 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 // kernel), a point light beside an emitting quad (lanes mixed with scalar light samples) with
 // instances, two-sided emitters, no Russian roulette, a bounce limit, and sphere lights
 // sampled by their cone (glass-table's one small sphere, glossy-plates' four, one-sided and
-// two-sided); each 40×24 film has partial tiles.
+// two-sided), and glass-table with its ceiling quad emitting too, so that lane sets mix
+// triangle and sphere lights; each 40×24 film has partial tiles.
 //
 // Mutations of the four-lane code alone, each of which failed the three sphere-lit cases and
 // passed the others: simd4::cos one ulp up in lane 0 (the cone's azimuth); simd4's
 // select(L4, D4, D4) inverted (the ray-sphere roots' order, so the far root); narrow(L4)
 // always true (the rim-miss tangent fallback never taken: misses by rounding do occur here).
 // Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed the two one-sided
-// sphere cases.
+// sphere cases; taking the other kind's pdf where a lane set mixes triangle and sphere lights
+// failed the mixed case alone.
 struct WavefrontCase {
   const char* name;
   const char* scene;
   std::map<std::string, std::string> overrides;
   bool two_sided_emitters = false;
+  int extra_emitting_shape = -1;  // a shape of the scene made to emit as well
 };
 void PrintTo(const WavefrontCase& c, std::ostream* os) {
   *os << c.name;
@@ -246,6 +249,8 @@ TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
   scene.camera.width = 40;
   scene.camera.height = 24;
   for (Shape& shape : scene.shapes) shape.two_sided_emission |= c.two_sided_emitters;
+  if (c.extra_emitting_shape >= 0)
+    scene.shapes.at(static_cast<size_t>(c.extra_emitting_shape)).emission = Color(0.5f);
   const SceneView view(scene);
   PathTracer tracer;
   const uint64_t seed = 5;
@@ -299,7 +304,9 @@ INSTANTIATE_TEST_SUITE_P(
                       WavefrontCase{"TwoSidedSphereLightNoRoulette",
                                     "glass-table.json",
                                     {{"russian_roulette", "false"}},
-                                    true}),
+                                    true},
+                      WavefrontCase{
+                          "SphereAndQuadLightsInOneLaneSet", "glass-table.json", {}, false, 1}),
     [](const ::testing::TestParamInfo<WavefrontCase>& param) { return param.param.name; });
 
 }  // namespace

@@ -42,11 +42,10 @@ vec3 lane_of(const V3& v, size_t l) {
 
 }  // namespace
 
-void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOutput& out,
-                                  PathCounters& counters) const {
-  std::array<DiffuseLane, kLanes>& lanes = queue.lanes;
-  const size_t count = queue.waiting;
-  queue.waiting = 0;
+void PathTracer::shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounters& counters) const {
+  std::array<DiffuseLane, kLanes>& lanes = batch.lanes;
+  const size_t count = batch.waiting;
+  batch.waiting = 0;
   // Idle lanes repeat lane 0; what they compute is dropped.
   for (size_t l = count; l < kLanes; ++l) lanes[l] = lanes[0];
   const auto gather = [&](auto get) {
@@ -79,9 +78,16 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOut
   const I4 two_sided = gather_mask([](const DiffuseLane& l) { return l.light->two_sided; });
   const F4 u0 = gather([](const DiffuseLane& l) { return l.u_light.x; });
   const F4 u1 = gather([](const DiffuseLane& l) { return l.u_light.y; });
+  // Each lane's light is a triangle or a sphere; a scene lit by one kind runs one branch,
+  // lanes of both kinds run both and take each lane's own.
+  const I4 is_triangle =
+      gather_mask([](const DiffuseLane& l) { return l.light->kind == Emitter::Kind::Triangle; });
+  const bool any_triangle =
+      (is_triangle[0] | is_triangle[1] | is_triangle[2] | is_triangle[3]) != 0;
+  const bool any_sphere = (is_triangle[0] & is_triangle[1] & is_triangle[2] & is_triangle[3]) == 0;
   EmitterPoint<F4> at;
   DirectionSample<F4> light;
-  if (lanes[0].light->kind == Emitter::Kind::Triangle) {
+  if (any_triangle) {
     const V3 p0 = gather3([](const DiffuseLane& l) { return l.light->p0; });
     const V3 p1 = gather3([](const DiffuseLane& l) { return l.light->p1; });
     const V3 p2 = gather3([](const DiffuseLane& l) { return l.light->p2; });
@@ -89,13 +95,23 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOut
     const F4 light_area = gather([](const DiffuseLane& l) { return l.light->area; });
     at = triangle_point(u0, u1, p0, p1, p2, light_normal);
     light = area_sample_direction(position, at, two_sided, light_area, light_probability);
-  } else {
+  }
+  if (any_sphere) {
     const V3 center = gather3([](const DiffuseLane& l) { return l.light->center; });
     const F4 radius = gather([](const DiffuseLane& l) { return l.light->radius; });
     const ConeSample<F4> cone =
         sphere_cone_sample(u0, u1, position, center, radius, two_sided, light_probability);
-    at = cone.at;
-    light = cone.direction;
+    if (any_triangle) {
+      at = {simd4::select(is_triangle, at.point, cone.at.point),
+            simd4::select(is_triangle, at.error, cone.at.error),
+            simd4::select(is_triangle, at.normal, cone.at.normal)};
+      light = {simd4::select(is_triangle, light.wi, cone.direction.wi),
+               simd4::select(is_triangle, light.pdf, cone.direction.pdf),
+               simd4::select(is_triangle, light.valid, cone.direction.valid)};
+    } else {
+      at = cone.at;
+      light = cone.direction;
+    }
   }
   const V3 wi = light.wi;
   const F4 light_pdf = light.pdf;

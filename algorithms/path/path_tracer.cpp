@@ -178,20 +178,15 @@ Color PathTracer::radiance(Ray ray, Sampler& sampler, PathCounters& counters) co
   return path.radiance;
 }
 
-PathTracer::DiffuseLanes* PathTracer::take_diffuse_lane(PathState& path, uint32_t index,
-                                                        const SurfaceHit& hit, const vec3& wo,
-                                                        PathBatch& batch) const {
-  if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return nullptr;
+bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
+                                   DiffuseLane& lane) const {
+  if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return false;
   // The draws of sample_light (u_select, u_light) and scatter (u_lobe, u_direction, then the
   // roulette's), on a copy until the light is known to be one the lanes sample.
   Sampler sampler = path.sampler;
   const size_t light = lights_->pick(sampler.next_1d());
-  const Emitter* emitter = lights_->lane_emitter(light, hit.position);
-  if (!emitter) return nullptr;
-  DiffuseLanes& queue = batch.diffuse[static_cast<size_t>(emitter->kind)];
-  DiffuseLane& lane = queue.lanes[queue.waiting];
-  lane.path = index;
-  lane.light = emitter;
+  lane.light = lights_->lane_emitter(light, hit.position);
+  if (!lane.light) return false;
   lane.light_probability = lights_->selection_probability(light);
   lane.u_light = sampler.next_2d();
   sampler.next_1d();  // u_lobe: a diffuse surface has one lobe
@@ -204,8 +199,7 @@ PathTracer::DiffuseLanes* PathTracer::take_diffuse_lane(PathState& path, uint32_
   path.sampler = sampler;
   lane.hit = &hit;
   lane.wo = wo;
-  ++queue.waiting;
-  return &queue;
+  return true;
 }
 
 void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const {
@@ -240,9 +234,9 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
     // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
     // already read.
-    // Diffuse vertices lit by emitting triangles or spheres wait in lanes, one queue per kind
-    // of emitter, and are shaded four at a time (shade_diffuse_x4); their next rays also go
-    // to slots ≤ k, as each keeps its wo.
+    // Diffuse vertices lit by emitting triangles or spheres wait in lanes and are shaded four
+    // at a time (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its
+    // wo.
     StepOutput out;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
@@ -251,8 +245,12 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
       const vec3 wo = -batch.rays[k].direction;
       bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
-        if (DiffuseLanes* queue = take_diffuse_lane(path, i, *hit, wo, batch)) {
-          if (queue->waiting == kLanes) shade_diffuse_x4(batch, *queue, out, counters);
+        // The lane's slot does not depend on the light, so its stores need not wait for the
+        // light's kind to load.
+        DiffuseLane& lane = batch.lanes[batch.waiting];
+        if (take_diffuse_lane(path, *hit, wo, lane)) {
+          lane.path = i;
+          if (++batch.waiting == kLanes) shade_diffuse_x4(batch, out, counters);
           continue;
         }
         if (sample_light(path, wo, *hit, batch.shadow_rays[out.shadows], counters))
@@ -265,8 +263,7 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
         batch.ended.push_back(i);
       }
     }
-    for (DiffuseLanes& queue : batch.diffuse)
-      if (queue.waiting > 0) shade_diffuse_x4(batch, queue, out, counters);
+    if (batch.waiting > 0) shade_diffuse_x4(batch, out, counters);
     const size_t shadows = out.shadows;
 
     // Shadow test: one stream call for every light sample of this step.

@@ -87,7 +87,7 @@ class PathTracer final : public Algorithm {
   };
   // A diffuse vertex whose light sample falls on an emitting triangle or on a sphere seen
   // from outside (LightSampler::lane_emitter), with its random numbers drawn, waiting to be
-  // shaded with three others lit by the same kind of emitter by `shade_diffuse_x4`.
+  // shaded with three others by `shade_diffuse_x4`.
   struct DiffuseLane {
     uint32_t path = 0;  // index into the batch's paths
     const SurfaceHit* hit = nullptr;
@@ -100,10 +100,6 @@ class PathTracer final : public Algorithm {
     float eta_scale = 1.0f;  // the path's (PathState::eta_scale)
   };
   static constexpr size_t kLanes = 4;
-  struct DiffuseLanes {
-    std::array<DiffuseLane, kLanes> lanes;
-    size_t waiting = 0;
-  };
 
   // One tile's paths for one sample index, and the buffers of the stream calls that advance
   // them; kept per tile so that no step allocates once the first pass has sized them.
@@ -124,8 +120,9 @@ class PathTracer final : public Algorithm {
     std::vector<uint32_t> shadow_paths;
     std::vector<uint8_t> blocked;
     std::vector<RTCRay> shadow_scratch;
-    // Diffuse vertices waiting for a full set of lanes, by Emitter::Kind of their light.
-    std::array<DiffuseLanes, 2> diffuse;
+    // Diffuse vertices waiting for a full set of lanes.
+    std::array<DiffuseLane, kLanes> lanes;
+    size_t waiting = 0;
   };
   // Where the shading loop writes what a vertex produced: the step's shadow rays and next
   // rays so far.
@@ -147,18 +144,16 @@ class PathTracer final : public Algorithm {
                     PathCounters& counters) const;
   bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
                PathCounters& counters) const;
-  // When `path` (batch.paths[index]) is at a diffuse vertex whose light sample would pick a
-  // light the lanes sample (LightSampler::lane_emitter), draws the vertex's random numbers
-  // (in the order sample_light and scatter draw them) into the next lane of the batch's queue
-  // for that kind of emitter and returns the queue; otherwise returns nullptr and leaves the
+  // When `path` is at a diffuse vertex whose light sample would pick a light the lanes
+  // sample (LightSampler::lane_emitter), draws the vertex's random numbers (in the order
+  // sample_light and scatter draw them) into `lane` and returns true; otherwise leaves the
   // path untouched for those two steps.
-  DiffuseLanes* take_diffuse_lane(PathState& path, uint32_t index, const SurfaceHit& hit,
-                                  const vec3& wo, PathBatch& batch) const;
-  // sample_light and scatter for queue.lanes[0, queue.waiting), four lanes at a time in SSE
+  bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
+                         DiffuseLane& lane) const;
+  // sample_light and scatter for batch.lanes[0, batch.waiting), four lanes at a time in SSE
   // registers, with the same arithmetic lane by lane (diffuse_vertices_x4.cpp); writes the
-  // shadow rays and next rays at `out` and empties the queue.
-  void shade_diffuse_x4(PathBatch& batch, DiffuseLanes& queue, StepOutput& out,
-                        PathCounters& counters) const;
+  // shadow rays and next rays at `out` and empties the lanes.
+  void shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
   // Runs every path of the batch to its end and adds each to its pixel.
   void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
 
