@@ -15,15 +15,15 @@ namespace gibench {
 
 // A point on an emitter's surface with its rounding bound (ray_spawn.h) and unit normal.
 template <class F>
-struct EmitterPoint {
+struct LightPoint {
   lane::Vec3Of<F> point, error, normal;
 };
 
 // Uniform by area on the triangle p0 p1 p2 (sampling::uniform_triangle_barycentrics).
 template <class F>
-inline EmitterPoint<F> triangle_point(F u0, F u1, const lane::Vec3Of<F>& p0,
-                                      const lane::Vec3Of<F>& p1, const lane::Vec3Of<F>& p2,
-                                      const lane::Vec3Of<F>& normal) {
+inline LightPoint<F> triangle_point(F u0, F u1, const lane::Vec3Of<F>& p0,
+                                    const lane::Vec3Of<F>& p1, const lane::Vec3Of<F>& p2,
+                                    const lane::Vec3Of<F>& normal) {
   const lane::Vec3Of<F> b = sampling::uniform_triangle_barycentrics(u0, u1);
   return {b.x * p0 + b.y * p1 + b.z * p2, barycentric_point_error(b.x, b.y, b.z, p0, p1, p2),
           normal};
@@ -43,9 +43,8 @@ struct DirectionSample {
 // light from the back of a one-sided emitter, from a point at distance 0 or edge-on.
 template <class F>
 inline DirectionSample<F> area_sample_direction(const lane::Vec3Of<F>& from,
-                                                const EmitterPoint<F>& at,
-                                                lane::MaskOf<F> two_sided, F area,
-                                                F selection_probability) {
+                                                const LightPoint<F>& at, lane::MaskOf<F> two_sided,
+                                                F area, F selection_probability) {
   using namespace lane;
   using V = Vec3Of<F>;
   const F zero = splat<F>(0.0f);
@@ -79,7 +78,7 @@ inline bool sphere_cone_applies(const vec3& center, float radius, const vec3& fr
 // first meets the sphere. Only for `from` outside (sphere_cone_applies).
 template <class F>
 struct ConeSample {
-  EmitterPoint<F> at;
+  LightPoint<F> at;
   DirectionSample<F> direction;
 };
 template <class F>

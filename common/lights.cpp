@@ -123,7 +123,7 @@ bool LightSampler::sample(const vec3& from, float u_select, vec2 u, LightSample&
   out.is_delta = false;
   out.at_infinity = false;
   out.radiance = e.radiance;
-  EmitterPoint<float> at;
+  LightPoint<float> at;
   if (e.kind == Emitter::Kind::Triangle) {
     at = triangle_point(u.x, u.y, e.p0, e.p1, e.p2, e.normal);
   } else if (sphere_cone_applies(e.center, e.radius, from)) {

@@ -85,7 +85,7 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounter
   const bool any_triangle =
       (is_triangle[0] | is_triangle[1] | is_triangle[2] | is_triangle[3]) != 0;
   const bool any_sphere = (is_triangle[0] & is_triangle[1] & is_triangle[2] & is_triangle[3]) == 0;
-  EmitterPoint<F4> at;
+  LightPoint<F4> at;
   DirectionSample<F4> light;
   if (any_triangle) {
     const V3 p0 = gather3([](const DiffuseLane& l) { return l.light->p0; });

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "common/light_sample_geometry.h"
 #include "common/ray_spawn.h"
 #include "common/sampling.h"
 
@@ -46,13 +47,6 @@ UnitSquareRule::UnitSquareRule(LightSampling sampling, int count)
   }
 }
 
-namespace {
-// Points closer to a sphere's centre than this (relative to r²) count as on or inside it:
-// there the visible cap degenerates and the whole sphere is integrated instead (the same
-// tolerance as the path tracer's light sampler, common/lights.cpp).
-constexpr float kSphereInsideTolerance = 1e-4f;
-}  // namespace
-
 EmitterDomain::EmitterDomain(const Emitter& emitter, const vec3& from) : emitter_(emitter) {
   if (emitter.kind == Emitter::Kind::Triangle) {
     shape_ = Shape::Triangle;
@@ -62,7 +56,9 @@ EmitterDomain::EmitterDomain(const Emitter& emitter, const vec3& from) : emitter
   const vec3 to_from = from - emitter.center;
   const float distance2 = glm::dot(to_from, to_from);
   const float radius2 = emitter.radius * emitter.radius;
-  if (distance2 <= radius2 * (1.0f + kSphereInsideTolerance)) {
+  // On or inside the sphere (by the light sampler's tolerance) the visible cap degenerates,
+  // and the whole sphere is integrated instead.
+  if (!sphere_cone_applies(emitter.center, emitter.radius, from)) {
     shape_ = Shape::WholeSphere;
     area_ = emitter.area;
     return;
