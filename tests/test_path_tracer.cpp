@@ -221,8 +221,11 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 // kernel), a point light beside an emitting quad (lanes mixed with scalar light samples) with
 // instances, two-sided emitters, no Russian roulette, a bounce limit, and sphere lights
 // sampled by their cone (glass-table's one small sphere, glossy-plates' four, one-sided and
-// two-sided), and glass-table with its ceiling quad emitting too, so that lane sets mix
-// triangle and sphere lights; each 40×24 film has partial tiles.
+// two-sided), glass-table with its ceiling quad emitting too, so that lane sets mix
+// triangle and sphere lights, and glass-table with its two-sided light moved and grown to
+// enclose the camera, the glass ball and the table's front (through the wall behind the
+// camera), so that the points inside it, which sample it by area, keep the scalar steps;
+// each 40×24 film has partial tiles.
 //
 // Mutations of the four-lane code alone, each of which failed the three sphere-lit cases and
 // passed the others: simd4::cos one ulp up in lane 0 (the cone's azimuth); simd4's
@@ -230,13 +233,17 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 // always true (the rim-miss tangent fallback never taken: misses by rounding do occur here).
 // Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed the two one-sided
 // sphere cases; taking the other kind's pdf where a lane set mixes triangle and sphere lights
-// failed the mixed case alone.
+// failed the mixed case alone; letting LightSampler::lane_emitter take spheres seen from on
+// or inside them failed the enclosing-light case alone.
 struct WavefrontCase {
   const char* name;
   const char* scene;
   std::map<std::string, std::string> overrides;
   bool two_sided_emitters = false;
   int extra_emitting_shape = -1;  // a shape of the scene made to emit as well
+  // > 0: every emitting sphere moved to `emitting_sphere_center` with this radius.
+  float emitting_sphere_radius = 0.0f;
+  vec3 emitting_sphere_center{0.0f};
 };
 void PrintTo(const WavefrontCase& c, std::ostream* os) {
   *os << c.name;
@@ -251,6 +258,11 @@ TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
   for (Shape& shape : scene.shapes) shape.two_sided_emission |= c.two_sided_emitters;
   if (c.extra_emitting_shape >= 0)
     scene.shapes.at(static_cast<size_t>(c.extra_emitting_shape)).emission = Color(0.5f);
+  for (Shape& shape : scene.shapes) {
+    if (c.emitting_sphere_radius > 0.0f && shape.kind == ShapeKind::Sphere && shape.is_emissive()) {
+      shape.sphere = Sphere{c.emitting_sphere_center, c.emitting_sphere_radius};
+    }
+  }
   const SceneView view(scene);
   PathTracer tracer;
   const uint64_t seed = 5;
@@ -306,7 +318,14 @@ INSTANTIATE_TEST_SUITE_P(
                                     {{"russian_roulette", "false"}},
                                     true},
                       WavefrontCase{
-                          "SphereAndQuadLightsInOneLaneSet", "glass-table.json", {}, false, 1}),
+                          "SphereAndQuadLightsInOneLaneSet", "glass-table.json", {}, false, 1},
+                      WavefrontCase{"ShadingPointsInsideASphereLight",
+                                    "glass-table.json",
+                                    {},
+                                    true,
+                                    -1,
+                                    1.8f,
+                                    vec3(0.35f, 1.2f, -1.2f)}),
     [](const ::testing::TestParamInfo<WavefrontCase>& param) { return param.param.name; });
 
 }  // namespace
