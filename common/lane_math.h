@@ -156,11 +156,8 @@ using simd4::sqrt;
 using simd4::widen;
 
 // ---- Written once for both.
-template <class V>
-inline auto length(const V& v) {
-  return sqrt(dot(v, v));
-}
-// glm::normalize's v · (1/√(v·v)).
+// glm::normalize's v · (1/√(v·v)); for vec3, glm's own (found by argument-dependent lookup,
+// and more specialised) is called, with the same operations.
 template <class V>
 inline V normalize(const V& v) {
   using F = decltype(v.x);
