@@ -212,18 +212,38 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 }
 
 // advance() moves a tile's paths together, one vertex per step, through Embree stream calls,
-// and shades diffuse vertices lit by emitting triangles four at a time in SSE lanes
-// (diffuse_vertices_x4.cpp); radiance() traces one path alone with single-ray queries and
-// the scalar steps. Both compute the same thing in the same order, so every pixel's sums must
-// agree bit for bit. The cases cover the four-lane kernel's branches: mirror and glass
-// spheres (user geometry traced in packets, paths that skip the kernel), a point light beside
-// an emitting quad (lanes mixed with scalar light samples) with instances, two-sided
-// emitters, no Russian roulette, and a bounce limit; each 40×24 film has partial tiles.
+// and shades diffuse vertices lit by emitting triangles or spheres four at a time in SSE lanes
+// (diffuse_vertices_x4.cpp, the templates of light_sample_geometry.h and sampling.h
+// instantiated for simd4's F4); radiance() traces one path alone with single-ray queries and
+// the scalar steps (the same templates for float). Both compute the same thing in the same
+// order, so every pixel's sums must agree bit for bit. The cases cover the four-lane kernel's
+// branches: mirror and glass spheres (user geometry traced in packets, paths that skip the
+// kernel), a point light beside an emitting quad (lanes mixed with scalar light samples) with
+// instances, two-sided emitters, no Russian roulette, a bounce limit, and sphere lights
+// sampled by their cone (glass-table's one small sphere, glossy-plates' four, one-sided and
+// two-sided), glass-table with its ceiling quad emitting too, so that lane sets mix
+// triangle and sphere lights, and glass-table with its two-sided light moved and grown to
+// enclose the camera, the glass ball and the table's front (through the wall behind the
+// camera), so that the points inside it, which sample it by area, keep the scalar steps;
+// each 40×24 film has partial tiles.
+//
+// Mutations of the four-lane code alone, each of which failed the three sphere-lit cases and
+// passed the others: simd4::cos one ulp up in lane 0 (the cone's azimuth); simd4's
+// select(L4, D4, D4) inverted (the ray-sphere roots' order, so the far root); narrow(L4)
+// always true (the rim-miss tangent fallback never taken: misses by rounding do occur here).
+// Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed the two one-sided
+// sphere cases; taking the other kind's pdf where a lane set mixes triangle and sphere lights
+// failed the mixed case alone; letting LightSampler::lane_emitter take spheres seen from on
+// or inside them failed the enclosing-light case alone.
 struct WavefrontCase {
   const char* name;
   const char* scene;
   std::map<std::string, std::string> overrides;
   bool two_sided_emitters = false;
+  int extra_emitting_shape = -1;  // a shape of the scene made to emit as well
+  // > 0: every emitting sphere moved to `emitting_sphere_center` with this radius.
+  float emitting_sphere_radius = 0.0f;
+  vec3 emitting_sphere_center{0.0f};
 };
 void PrintTo(const WavefrontCase& c, std::ostream* os) {
   *os << c.name;
@@ -236,6 +256,13 @@ TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
   scene.camera.width = 40;
   scene.camera.height = 24;
   for (Shape& shape : scene.shapes) shape.two_sided_emission |= c.two_sided_emitters;
+  if (c.extra_emitting_shape >= 0)
+    scene.shapes.at(static_cast<size_t>(c.extra_emitting_shape)).emission = Color(0.5f);
+  for (Shape& shape : scene.shapes) {
+    if (c.emitting_sphere_radius > 0.0f && shape.kind == ShapeKind::Sphere && shape.is_emissive()) {
+      shape.sphere = Sphere{c.emitting_sphere_center, c.emitting_sphere_radius};
+    }
+  }
   const SceneView view(scene);
   PathTracer tracer;
   const uint64_t seed = 5;
@@ -283,7 +310,22 @@ INSTANTIATE_TEST_SUITE_P(
                                     "cornell-box.json",
                                     {{"russian_roulette", "false"}},
                                     true},
-                      WavefrontCase{"BounceLimitTwo", "cornell-box.json", {{"max_bounces", "2"}}}),
+                      WavefrontCase{"BounceLimitTwo", "cornell-box.json", {{"max_bounces", "2"}}},
+                      WavefrontCase{"GlassTableSphereLight", "glass-table.json", {}},
+                      WavefrontCase{"GlossyPlatesFourSphereLights", "glossy-plates.json", {}},
+                      WavefrontCase{"TwoSidedSphereLightNoRoulette",
+                                    "glass-table.json",
+                                    {{"russian_roulette", "false"}},
+                                    true},
+                      WavefrontCase{
+                          "SphereAndQuadLightsInOneLaneSet", "glass-table.json", {}, false, 1},
+                      WavefrontCase{"ShadingPointsInsideASphereLight",
+                                    "glass-table.json",
+                                    {},
+                                    true,
+                                    -1,
+                                    1.8f,
+                                    vec3(0.35f, 1.2f, -1.2f)}),
     [](const ::testing::TestParamInfo<WavefrontCase>& param) { return param.param.name; });
 
 }  // namespace

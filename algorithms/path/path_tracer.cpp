@@ -117,13 +117,10 @@ bool PathTracer::sample_light(PathState& path, const vec3& wo, const SurfaceHit&
   }
   ++counters.shadow_rays;
   const float cos_theta = std::fabs(glm::dot(light.wi, hit.shading_normal));
-  // The estimate f L cosθ w / p_light with the power heuristic's w = p_light² / (p_light² +
-  // p_bsdf²) folded in: cosθ p_light / (p_light² + p_bsdf²), one division instead of two.
-  float scale = cos_theta / light.pdf;
-  if (!light.is_delta) {
-    const float pdf_bsdf = bsdf_pdf(hit, wo, light.wi);
-    scale = cos_theta * light.pdf / (light.pdf * light.pdf + pdf_bsdf * pdf_bsdf);
-  }
+  // The estimate f L cosθ w / p_light, the power heuristic's w folded in (sampling.h).
+  const float scale = light.is_delta ? cos_theta / light.pdf
+                                     : sampling::light_sample_mis_factor(
+                                           cos_theta, light.pdf, bsdf_pdf(hit, wo, light.wi));
   path.shadow_contribution = path.throughput * f * light.radiance * scale;
   return true;
 }
@@ -185,10 +182,10 @@ bool PathTracer::take_diffuse_lane(PathState& path, const SurfaceHit& hit, const
                                    DiffuseLane& lane) const {
   if (hit.material->kind != MaterialKind::Diffuse || lights_->empty()) return false;
   // The draws of sample_light (u_select, u_light) and scatter (u_lobe, u_direction, then the
-  // roulette's), on a copy until the light is known to be a triangle.
+  // roulette's), on a copy until the light is known to be one the lanes sample.
   Sampler sampler = path.sampler;
   const size_t light = lights_->pick(sampler.next_1d());
-  lane.light = lights_->triangle_emitter(light);
+  lane.light = lights_->lane_emitter(light, hit.position);
   if (!lane.light) return false;
   lane.light_probability = lights_->selection_probability(light);
   lane.u_light = sampler.next_2d();
@@ -237,8 +234,9 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
     // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
     // already read.
-    // Diffuse vertices lit by emitting triangles wait in lanes and are shaded four at a time
-    // (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its wo.
+    // Diffuse vertices lit by emitting triangles or spheres wait in lanes and are shaded four
+    // at a time (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its
+    // wo.
     StepOutput out;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
@@ -247,6 +245,8 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
       const vec3 wo = -batch.rays[k].direction;
       bool going_on = add_emission(path, wo, hit, counters);
       if (going_on) {
+        // The lane's slot does not depend on the light, so its stores need not wait for the
+        // light's kind to load.
         DiffuseLane& lane = batch.lanes[batch.waiting];
         if (take_diffuse_lane(path, *hit, wo, lane)) {
           lane.path = i;

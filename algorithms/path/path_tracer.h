@@ -22,12 +22,13 @@
 // "wavefront" order of Laine, Karras & Aila 2013, "Megakernels Considered Harmful", on the
 // CPU. On cornell-box the camera-ray packets run about 3× and the shadow-ray streams about
 // 1.3–1.6× the single-ray rate (docs/performance.md). Within the shading loop, diffuse
-// vertices whose light sample falls on an emitting triangle (nearly all of them in the
-// Cornell scenes) wait in lanes and are shaded four at a time in SSE registers
-// (diffuse_vertices_x4.cpp); the rest take the scalar steps. A path's arithmetic is the same
-// as tracing it alone (`radiance` runs the scalar steps with single-ray queries), and so is
-// every sample on the film, bit for bit, except where a ray meets an edge shared by two
-// triangles exactly: Embree's packet and single-ray kernels may then report different
+// vertices whose light sample falls on an emitting triangle or on a sphere seen from outside
+// (nearly all of them in the Cornell and sphere-lit scenes) wait in lanes and are shaded
+// four at a time in SSE registers (diffuse_vertices_x4.cpp), by the same template bodies as
+// the scalar steps (common/lane_math.h); the rest take the scalar steps. A path's arithmetic
+// is the same as tracing it alone (`radiance` runs the scalar steps with single-ray
+// queries), and so is every sample on the film, bit for bit, except where a ray meets an edge
+// shared by two triangles exactly: Embree's packet and single-ray kernels may then report different
 // triangles.
 #pragma once
 
@@ -84,9 +85,9 @@ class PathTracer final : public Algorithm {
     // when the ray is not blocked.
     Color shadow_contribution{0.0f};
   };
-  // A diffuse vertex whose light sample falls on an emitting triangle (the common case),
-  // with its random numbers drawn, waiting to be shaded with three others by
-  // `shade_diffuse_x4`.
+  // A diffuse vertex whose light sample falls on an emitting triangle or on a sphere seen
+  // from outside (LightSampler::lane_emitter), with its random numbers drawn, waiting to be
+  // shaded with three others by `shade_diffuse_x4`.
   struct DiffuseLane {
     uint32_t path = 0;  // index into the batch's paths
     const SurfaceHit* hit = nullptr;
@@ -143,9 +144,10 @@ class PathTracer final : public Algorithm {
                     PathCounters& counters) const;
   bool scatter(PathState& path, const vec3& wo, const SurfaceHit& hit, Ray& next_ray,
                PathCounters& counters) const;
-  // When `path` is at a diffuse vertex whose light sample would pick an emitting triangle,
-  // draws the vertex's random numbers (in the order sample_light and scatter draw them) into
-  // `lane` and returns true; otherwise leaves the path untouched for those two steps.
+  // When `path` is at a diffuse vertex whose light sample would pick a light the lanes
+  // sample (LightSampler::lane_emitter), draws the vertex's random numbers (in the order
+  // sample_light and scatter draw them) into `lane` and returns true; otherwise leaves the
+  // path untouched for those two steps.
   bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
                          DiffuseLane& lane) const;
   // sample_light and scatter for batch.lanes[0, batch.waiting), four lanes at a time in SSE
