@@ -138,7 +138,7 @@ bool sample_lobe(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, Bs
   const SidedNormals<vec3> n = normals_towards(hit, wo);
   switch (material.kind) {
     case MaterialKind::Diffuse: {
-      const LambertianSample<float> sample = lambertian_sample(u.x, u.y, n);
+      const DirectionSample<float> sample = lambertian_sample(u.x, u.y, n);
       if (!sample.valid) return false;
       out.wi = sample.wi;
       out.pdf = sample.pdf;

@@ -34,13 +34,7 @@ inline auto lambertian_reflects(const SidedNormals<V>& n, const V& wi) {
 // A cosine-weighted direction about the sided shading normal, its density cosθ/π, and
 // whether it is a sample: above the geometric surface, with a non-zero density.
 template <class F>
-struct LambertianSample {
-  lane::Vec3Of<F> wi;
-  F pdf;
-  lane::MaskOf<F> valid;
-};
-template <class F>
-inline LambertianSample<F> lambertian_sample(F u0, F u1, const SidedNormals<lane::Vec3Of<F>>& n) {
+inline DirectionSample<F> lambertian_sample(F u0, F u1, const SidedNormals<lane::Vec3Of<F>>& n) {
   using namespace lane;
   using V = Vec3Of<F>;
   const V local = sampling::cosine_hemisphere(u0, u1);

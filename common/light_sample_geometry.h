@@ -29,15 +29,6 @@ inline LightPoint<F> triangle_point(F u0, F u1, const lane::Vec3Of<F>& p0,
           normal};
 }
 
-// A sampled direction wi towards the light, its density (solid angle, times the light's
-// selection probability) and whether the sample carries light at all.
-template <class F>
-struct DirectionSample {
-  lane::Vec3Of<F> wi;
-  F pdf;
-  lane::MaskOf<F> valid;
-};
-
 // An emitter point sampled by area (density 1/area) seen from `from`: the density converted
 // to solid angle (pbrt-v4 eq. 4.13), dist² / (A |cos θ_light|) = dist³ / (A |−d·n|). No
 // light from the back of a one-sided emitter, from a point at distance 0 or edge-on.

@@ -15,6 +15,20 @@
 #include "common/lane_math.h"
 #include "common/math.h"
 
+namespace gibench {
+
+// A sampled direction with its density and whether it is a sample at all (the mask `valid`:
+// where the scalar code would return "no sample"), for one lane or four (lane_math.h):
+// what a BSDF's or a light's direction sampling returns.
+template <class F>
+struct DirectionSample {
+  lane::Vec3Of<F> wi;
+  F pdf;
+  lane::MaskOf<F> valid;
+};
+
+}  // namespace gibench
+
 namespace gibench::sampling {
 
 // Shirley & Chiu's concentric map, "A Low Distortion Map Between Disk and Square" (1997):

@@ -132,7 +132,7 @@ void PathTracer::shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounter
   // ---- scatter: bsdf_sample's diffuse branch, then Russian roulette.
   const F4 v0 = gather([](const DiffuseLane& l) { return l.u_direction.x; });
   const F4 v1 = gather([](const DiffuseLane& l) { return l.u_direction.y; });
-  const LambertianSample<F4> bounce = lambertian_sample(v0, v1, sided);
+  const DirectionSample<F4> bounce = lambertian_sample(v0, v1, sided);
   const V3 next_direction = bounce.wi;
   const F4 bsdf_pdf = bounce.pdf;
   const I4 scattered = bounce.valid & ~is_black_x4(albedo);
