@@ -171,6 +171,11 @@ gibench_add_fault(NAME bdpt_mis_weight SOURCE algorithms/bdpt/mis_weight.cpp
   LINE "  return 1.0f / (1.0f + camera_sum + light_sum);"
   REPLACEMENT "  return 1.0f / (1.0f + 0.9f * (camera_sum + light_sum));"
   EXPECT bdpt-cornell-box:image_mean bdpt-caustic-point:image_mean)
+# The camera's reverse density 3% high, seen only by the light-tracing strategies' weights.
+gibench_add_fault(NAME bdpt_camera_reverse_density SOURCE algorithms/bdpt/mis_weight.cpp
+  LINE "      y_reverse = across(edge.camera_pdf, edge, *y);"
+  REPLACEMENT "      y_reverse = across(1.03f * edge.camera_pdf, edge, *y);"
+  EXPECT bdpt-cornell-box:image_mean)
 gibench_add_fault(NAME mlt_normalisation SOURCE algorithms/mlt/metropolis_light_transport.cpp
   LINE "  return y_count ? y_sum / static_cast<double>(y_count) : 0.0;"
   REPLACEMENT "  return y_count ? 0.97 * y_sum / static_cast<double>(y_count) : 0.0;"
