@@ -395,10 +395,12 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
       // Strategies that would join at a specular vertex cannot make the path.
       if (s >= 2 && light[s - 1].delta) continue;
       if (t >= 2 && s >= 1 && x[static_cast<size_t>(t - 1)].delta) continue;
-      const bdpt::ConnectionEdge edge =
-          s > 0 ? bdpt::connection_edge(paths, light[static_cast<size_t>(s - 1)],
-                                        x[static_cast<size_t>(t - 1)])
-                : bdpt::ConnectionEdge{};
+      bdpt::ConnectionEdge edge;
+      if (s > 0) {
+        edge =
+            bdpt::connection_edge(light[static_cast<size_t>(s - 1)], x[static_cast<size_t>(t - 1)]);
+        if (t == 1) edge.camera_pdf = camera.direction_pdf(-edge.unit);
+      }
       sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr,
                               &edge);
     }

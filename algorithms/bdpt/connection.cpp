@@ -57,7 +57,7 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   const Ray shadow =
       sample.is_delta ? view.spawn_ray_to(z.hit, sample.point)
                       : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
-  const ConnectionEdge edge = weighted ? connection_edge(paths, vertex, z) : ConnectionEdge{};
+  const ConnectionEdge edge = weighted ? connection_edge(vertex, z) : ConnectionEdge{};
   return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
                 counters);
 }
@@ -88,9 +88,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     // here (and pbrt-v4), the camera does not see it.
     if (y.delta || y.delta_light) return false;
     const Camera& cam = paths.camera();
-    edge.d = cam.position() - y.position();
-    edge.distance2 = glm::dot(edge.d, edge.d);
-    edge.unit = edge.d / std::sqrt(edge.distance2);
+    edge = connection_edge(y, camera[0]);  // camera[0] lies at the pinhole
     const vec3& towards_camera = edge.unit;
     // W_e cos θ_camera, and the pixel the direction falls in (zero outside the image).
     edge.camera_pdf = cam.direction_pdf(-towards_camera, out.raster);
@@ -113,10 +111,8 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     const PathVertex& y = light[s - 1];
     const PathVertex& z = camera[t - 1];
     if (y.delta || z.delta) return false;
-    edge.d = z.position() - y.position();
-    edge.distance2 = glm::dot(edge.d, edge.d);
+    edge = connection_edge(y, z);
     if (!(edge.distance2 > 0.0f)) return false;
-    edge.unit = edge.d / std::sqrt(edge.distance2);
     const vec3& y_to_z = edge.unit;
     const float distance2 = edge.distance2;
     const Color f_y = paths.scattering(y, y.to_before, y_to_z);

@@ -27,14 +27,11 @@ float across(float pdf_solid_angle, const ConnectionEdge& edge, const PathVertex
 
 }  // namespace
 
-ConnectionEdge connection_edge(const SubpathSampler& sampler, const PathVertex& y,
-                               const PathVertex& z) {
+ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
   ConnectionEdge edge;
   edge.d = z.position() - y.position();
   edge.distance2 = glm::dot(edge.d, edge.d);
   edge.unit = edge.d / std::sqrt(edge.distance2);
-  if (z.kind == PathVertex::Kind::Camera)
-    edge.camera_pdf = sampler.camera().direction_pdf(-edge.unit);
   return edge;
 }
 

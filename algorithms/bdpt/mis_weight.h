@@ -49,8 +49,8 @@ struct ConnectionEdge {
   float distance2 = 0.0f;   // |d|²
   float camera_pdf = 0.0f;  // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
 };
-ConnectionEdge connection_edge(const SubpathSampler& sampler, const PathVertex& y,
-                               const PathVertex& z);
+// The edge's geometry (camera_pdf left for the caller: connect has it from its projection).
+ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z);
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with
