@@ -217,7 +217,7 @@ broken zoom-key "else if (event.key === '+' || event.key === '=') this.zoomBy(2)
 broken exposure-key "else if (event.key === 'e') this.setExposure(this.exposure + 0.5);" '' 'key e raises the exposure'
 broken stale-caption "if (!e.rgb) return e.label + ': ' + (e.note || 'no image');" "if (!e.rgb) return this.viewCaption.textContent;" 'a variant that could not run says why, without the stale caption'
 broken message-wrap 'const width = Math.max(x1 - x0 - 20, 40);' 'const width = 1e9;' 'its message fits the pane'
-broken labels 'if (boxes.some((b) => overlaps(b, box)) || points.some((q) => overlaps(q, box))) continue;' '' 'speed–accuracy labels of scene cornell-spheres do not overlap'
+broken labels 'if (boxes.some((b) => overlaps(b, box)) || points.some((q) => overlaps(q, box))) continue;' '' 'labels around crowded points neither overlap nor cover a point'
 broken stress-table 'table.stress td, table.stress th { overflow-wrap: anywhere; }' '' 'the robustness table fits the page'
 broken banner 'id="stress-banner"' 'id="banner"' 'the stress banner comes first and counts known limits and new failures'
 

@@ -389,6 +389,23 @@ function checkPlots(check) {
     check('hovering a point shows its values', plot.nextElementSibling.textContent === p.info,
           plot.nextElementSibling.textContent);
   }
+  // Label placement on crowded points, independent of the measured data (whose timings
+  // differ per run): five labels on points 3 px apart must land apart or be left out.
+  const crowded = document.createElement('canvas');
+  crowded.width = 240;
+  crowded.height = 120;
+  const crowdedLabels = [0, 1, 2, 3, 4].map((i) => ({text: 'variant ' + i + ' 8 spp',
+                                                      x: 100 + 3 * i, y: 60 + 3 * i}));
+  placeLabels(crowded, crowded.getContext('2d'), crowdedLabels,
+              {left: 0, top: 0, right: crowded.width, bottom: crowded.height});
+  const placed = crowded.labelBoxes || [];
+  const clash = placed.some((a, i) => placed.slice(i + 1).some((b) =>
+      a.left < b.right && b.left < a.right && a.top < b.bottom && b.top < a.bottom)) ||
+      placed.some((b) => crowdedLabels.some((l) =>
+          b.left < l.x + 4 && l.x - 4 < b.right && b.top < l.y + 4 && l.y - 4 < b.bottom));
+  check('labels around crowded points neither overlap nor cover a point',
+        placed.length > 0 && !clash && placed.length + crowded.labelsLeftOut === 5,
+        placed.length + ' placed, ' + crowded.labelsLeftOut + ' left out');
   if (!data) return;
   // Speed–accuracy labels name variant and budget and never overlap.
   document.querySelectorAll('canvas.plot[data-plot="speed"]').forEach((canvas) => {
