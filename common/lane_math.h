@@ -129,8 +129,7 @@ inline bool narrow(bool mask) {
   return mask;
 }
 using gibench::max_component;
-using gibench::next_float_down;
-using gibench::next_float_up;
+using gibench::next_float_towards;
 using gibench::safe_sqrt;
 using glm::dot;
 
@@ -147,8 +146,7 @@ using simd4::max;
 using simd4::max_component;
 using simd4::min;
 using simd4::narrow;
-using simd4::next_float_down;
-using simd4::next_float_up;
+using simd4::next_float_towards;
 using simd4::safe_sqrt;
 using simd4::select;
 using simd4::sin;

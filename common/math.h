@@ -39,16 +39,18 @@ inline float luminance(const Color& c) {
   return 0.2126f * c.r + 0.7152f * c.g + 0.0722f * c.b;
 }
 
-// The next float above / below v (v finite), without the library call of std::nextafter.
-inline float next_float_up(float v) {
-  if (v == 0.0f) return 0x1p-149f;  // also for −0
-  const uint32_t bits = std::bit_cast<uint32_t>(v);
-  return std::bit_cast<float>(v > 0.0f ? bits + 1 : bits - 1);
-}
-inline float next_float_down(float v) {
-  if (v == 0.0f) return -0x1p-149f;
-  const uint32_t bits = std::bit_cast<uint32_t>(v);
-  return std::bit_cast<float>(v > 0.0f ? bits - 1 : bits + 1);
+// The float adjacent to v on the side that `side`'s sign points to (v itself when side is
+// zero or NaN; the smallest subnormal of that sign when v is ±0): std::nextafter(v, ±∞)
+// without the library call, and without branches — offsets step away from surfaces whose
+// sides change from hit to hit. Away from zero adds one to v's bits, towards it subtracts
+// one: the two signs agree or they do not.
+inline float next_float_towards(float v, float side) {
+  const uint32_t b = std::bit_cast<uint32_t>(v);
+  const uint32_t towards_zero = (b ^ std::bit_cast<uint32_t>(side)) >> 31;
+  const float stepped = std::bit_cast<float>(b + 1u - 2u * towards_zero);
+  const float from_zero = std::copysign(0x1p-149f, side);
+  const float moved = v == 0.0f ? from_zero : stepped;
+  return side > 0.0f || side < 0.0f ? moved : v;
 }
 
 inline bool is_black(const Color& c) {

@@ -71,14 +71,8 @@ inline V offset_ray_origin(const V& p, const V& error, const V& n, const V& towa
   const V along = d * n;
   const V offset = select(dot(towards, n) < splat<F>(0.0f), -along, along);
   const V origin = p + offset;
-  // Selects rather than branches: the signs of the offset's components change from hit to
-  // hit (which wall, which side), so jumps on them would be mispredicted.
-  const auto step_away = [](F o, F off) {
-    const F up = next_float_up(o), down = next_float_down(o);
-    return select(off > splat<F>(0.0f), up, select(off < splat<F>(0.0f), down, o));
-  };
-  return V{step_away(origin.x, offset.x), step_away(origin.y, offset.y),
-           step_away(origin.z, offset.z)};
+  return V{next_float_towards(origin.x, offset.x), next_float_towards(origin.y, offset.y),
+           next_float_towards(origin.z, offset.z)};
 }
 
 // Shadow rays stop this fraction short of their target: Embree does not guarantee hits

@@ -89,19 +89,15 @@ inline I4 is_finite(F4 v) {
                               Bits4{0x7f800000u, 0x7f800000u, 0x7f800000u, 0x7f800000u});
 }
 
-// math.h's next_float_up / next_float_down: the adjacent float above / below, the smallest
-// subnormal for ±0.
-inline F4 next_float_up(F4 v) {
+// math.h's next_float_towards, lane by lane.
+inline F4 next_float_towards(F4 v, F4 side) {
   const Bits4 b = bits(v);
-  const Bits4 stepped = reinterpret_cast<Bits4>(
-      select(v > splat(0.0f), reinterpret_cast<I4>(b + 1u), reinterpret_cast<I4>(b - 1u)));
-  return select(v == splat(0.0f), splat(0x1p-149f), from_bits(stepped));
-}
-inline F4 next_float_down(F4 v) {
-  const Bits4 b = bits(v);
-  const Bits4 stepped = reinterpret_cast<Bits4>(
-      select(v > splat(0.0f), reinterpret_cast<I4>(b - 1u), reinterpret_cast<I4>(b + 1u)));
-  return select(v == splat(0.0f), splat(-0x1p-149f), from_bits(stepped));
+  const Bits4 towards_zero = (b ^ bits(side)) >> 31u;
+  const F4 stepped = from_bits(b + 1u - 2u * towards_zero);
+  const Bits4 sign = Bits4{0x80000000u, 0x80000000u, 0x80000000u, 0x80000000u};
+  const F4 from_zero = from_bits((bits(side) & sign) | bits(splat(0x1p-149f)));
+  const F4 moved = select(v == splat(0.0f), from_zero, stepped);
+  return select((side > splat(0.0f)) | (side < splat(0.0f)), moved, v);
 }
 
 inline D4 sqrt(D4 v) {  // correctly rounded, lane by lane

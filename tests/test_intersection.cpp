@@ -2,11 +2,16 @@
 // instances, including grazing rays, plus the robust ray-spawn offset.
 #include <gtest/gtest.h>
 
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "common/accel.h"
 #include "common/frame.h"
 #include "common/ray_spawn.h"
+#include "common/simd4.h"
 #include "common/sphere_geometry.h"
 #include "common/torus_geometry.h"
 #include "scene_builders.h"
@@ -255,6 +260,34 @@ TEST(RaySpawn, OffsetExceedsTheErrorBoundAndScalesWithThePoint) {
     EXPECT_LT(glm::dot(below - p, n), -reach * 0.999f) << magnitude;
     // ... and the move is tiny relative to the point: a few float roundings.
     EXPECT_LT(glm::length(above - p), 1e-5f * magnitude) << magnitude;
+  }
+}
+
+// The origin's last step, for one lane and four: std::nextafter towards ±∞ by the side's
+// sign, the value itself for a zero or NaN side, the smallest subnormal from ±0.
+TEST(RaySpawn, NextFloatTowardsIsNextafterBySign) {
+  const float inf = std::numeric_limits<float>::infinity();
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const std::vector<float> values = {0.0f,      -0.0f,           1.0f,      -1.0f,
+                                     0x1p-149f, -0x1p-149f,      0x1p-126f, 3.5e-20f,
+                                     -7.25e12f, 0x1.fffffep127f, 480.37f};
+  const std::vector<float> sides = {2.0f, -2.0f, 0.0f, -0.0f, 1e-30f, -1e-30f, nan};
+  for (float v : values) {
+    for (float side : sides) {
+      const float expected = side > 0.0f   ? std::nextafter(v, inf)
+                             : side < 0.0f ? std::nextafter(v, -inf)
+                                           : v;
+      const float one = next_float_towards(v, side);
+      EXPECT_EQ(std::bit_cast<uint32_t>(one), std::bit_cast<uint32_t>(expected))
+          << v << " towards " << side;
+      const simd4::F4 four =
+          simd4::next_float_towards(simd4::splat(v), simd4::F4{side, -1.0f, 0.0f, 1.0f});
+      EXPECT_EQ(std::bit_cast<uint32_t>(four[0]), std::bit_cast<uint32_t>(expected))
+          << v << " towards " << side << " (lanes)";
+      EXPECT_EQ(four[1], std::nextafter(v, -inf)) << v;
+      EXPECT_EQ(std::bit_cast<uint32_t>(four[2]), std::bit_cast<uint32_t>(v)) << v;
+      EXPECT_EQ(four[3], std::nextafter(v, inf)) << v;
+    }
   }
 }
 
