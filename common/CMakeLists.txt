@@ -26,6 +26,7 @@ add_library(gibench_common STATIC
   nearest_name.cpp
   obj_mesh.cpp
   primary_samples.cpp
+  standard_normal.cpp
   output_folder.cpp
   ply_mesh.cpp
   sampling.cpp

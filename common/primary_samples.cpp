@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "common/standard_normal.h"
+
 namespace gibench {
 
 PrimarySamples::PrimarySamples(int streams, const Sampler& initial, const Sampler& mutations,
@@ -32,22 +34,6 @@ void PrimarySamples::reject() {
   --iteration_;
 }
 
-float PrimarySamples::normal() {
-  // Box–Muller: √(−2 ln u₁) (cos 2π u₂, sin 2π u₂) are two independent N(0, 1), with
-  // u₁ ∈ (0, 1] so the logarithm is finite; the sine's is kept for the next call.
-  if (has_spare_normal_) {
-    has_spare_normal_ = false;
-    return spare_normal_;
-  }
-  const float u1 = 1.0f - mutations_.next_1d();
-  const float u2 = mutations_.next_1d();
-  const float radius = std::sqrt(-2.0f * std::log(u1));
-  const float angle = 2.0f * kPi * u2;
-  spare_normal_ = radius * std::sin(angle);
-  has_spare_normal_ = true;
-  return radius * std::cos(angle);
-}
-
 float PrimarySamples::value(int stream, size_t index) {
   std::vector<Coordinate>& coords = coordinates_[static_cast<size_t>(stream)];
   if (index >= coords.size()) {
@@ -76,13 +62,21 @@ float PrimarySamples::value(int stream, size_t index) {
   if (large_step_) {
     c.value = mutations_.next_1d();
   } else {
-    const float steps = static_cast<float>(iteration_ - c.modified);
-    const float spread = steps == 1.0f ? sigma_ : sigma_ * std::sqrt(steps);
-    float v = c.value + spread * normal();
-    v -= std::floor(v);
-    // Rounding can leave exactly 1 after the wrap; the largest number below 1 that
-    // Sampler returns is 1 − 2⁻²⁴.
-    c.value = v < 1.0f ? v : 1.0f - 0x1p-24f;
+    // σ√n for the n iterations missed (σ itself for n = 1: √1 is exactly 1). The count is
+    // far below 2⁶³, so the signed conversion (one instruction) is exact.
+    const float steps = static_cast<float>(static_cast<int64_t>(iteration_ - c.modified));
+    const float spread = sigma_ * std::sqrt(steps);
+    const float v = c.value + spread * standard_normal(mutations_);
+    if (v >= 0.0f && v < 1.0f) {
+      // Nearly always (σ is small): no wrap. Its own branch because the caller waits for
+      // this number, and floor's conversions are a long chain of latency.
+      c.value = v;
+    } else {
+      const float wrapped = v - std::floor(v);
+      // Rounding can leave exactly 1 after the wrap; the largest number below 1 that
+      // Sampler returns is 1 − 2⁻²⁴.
+      c.value = wrapped < 1.0f ? wrapped : 1.0f - 0x1p-24f;
+    }
   }
   c.modified = iteration_;
   changed_.emplace_back(static_cast<uint32_t>(stream), static_cast<uint32_t>(index));

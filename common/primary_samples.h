@@ -10,9 +10,9 @@
 // as in pbrt-v4's MLTSampler: a coordinate is brought up to the current iteration only when
 // it is requested —
 //   large step (probability `large_step_probability`): a fresh uniform number;
-//   small step: u + N(0, σ²) per iteration missed since its last update (σ√n for n of them),
-//     wrapped into [0, 1) — symmetric, so the proposal density cancels in the acceptance
-//     ratio.
+//   small step: u + N(0, σ²) per iteration missed since its last update (σ√n for n of them;
+//     the normals from standard_normal.h), wrapped into [0, 1) — symmetric, so the proposal
+//     density cancels in the acceptance ratio.
 // reject() restores every coordinate the iteration changed; accept() keeps them.
 //
 // Iteration 0 draws every coordinate uniformly from `initial`, in request order: a chain
@@ -71,7 +71,6 @@ class PrimarySamples {
     uint64_t backup_modified = 0;
   };
   float value(int stream, size_t index);
-  float normal();  // N(0, 1) by Box–Muller from `mutations_`
 
   std::vector<std::vector<Coordinate>> coordinates_;  // per stream
   // (stream, index) of every coordinate this iteration updated, which reject() restores:
@@ -79,8 +78,6 @@ class PrimarySamples {
   std::vector<std::pair<uint32_t, uint32_t>> changed_;
   Sampler initial_, mutations_;
   float sigma_, large_step_probability_;
-  float spare_normal_ = 0.0f;  // the second normal of the last Box–Muller pair
-  bool has_spare_normal_ = false;
   uint64_t iteration_ = 0, last_large_step_ = 0;
   bool large_step_ = true;  // iteration 0 draws every coordinate afresh
 };

@@ -6,12 +6,15 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <numbers>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/math.h"
 #include "common/sampling.h"
+#include "common/standard_normal.h"
 #include "common/statistics.h"
 #include "tests/chi2.h"
 
@@ -564,6 +567,63 @@ TEST(SamplingPdf, UniformConeIntegratesToOne) {
     EXPECT_NEAR(sampling::uniform_cone_pdf(cos_theta_max) * solid_angle, 1.0, 1e-6)
         << "cos_theta_max = " << cos_theta_max;
   }
+}
+
+// χ² test of a sampler of N(0, 1) over bins of width 0.1 on [−5, 5] and the two tails
+// beyond, expected counts from Φ (cells expecting fewer than 5 pooled into their neighbour),
+// 2·10⁶ samples. The ziggurat's tail starts at r = 3.4426, so fifteen bins on each side
+// test its tail method alone.
+double normal_chi2_p_value(const std::function<float(Sampler&)>& sample) {
+  constexpr int kBins = 100;
+  constexpr double kLow = -5.0, kWidth = 0.1;
+  constexpr size_t kSamples = 2'000'000;
+  std::vector<double> observed(kBins + 2, 0.0);
+  Sampler sampler(20261218, 0, 0);
+  for (size_t n = 0; n < kSamples; ++n) {
+    const double x = sample(sampler);
+    if (!std::isfinite(x)) return 0.0;
+    const double cell = std::floor((x - kLow) / kWidth);
+    observed[cell < 0.0 ? 0 : cell >= kBins ? kBins + 1 : static_cast<size_t>(cell) + 1] += 1.0;
+  }
+  const auto phi = [](double x) { return 0.5 * std::erfc(-x / std::sqrt(2.0)); };
+  std::vector<double> expected(kBins + 2);
+  expected[0] = phi(kLow);
+  expected[kBins + 1] = 1.0 - phi(kLow + kBins * kWidth);
+  for (int b = 0; b < kBins; ++b)
+    expected[static_cast<size_t>(b) + 1] = phi(kLow + (b + 1) * kWidth) - phi(kLow + b * kWidth);
+  double statistic = 0.0, pooled_observed = 0.0, pooled_expected = 0.0;
+  int cells = 0;
+  for (size_t b = 0; b < expected.size(); ++b) {
+    pooled_observed += observed[b];
+    pooled_expected += expected[b] * static_cast<double>(kSamples);
+    if (pooled_expected < 5.0 && b + 1 < expected.size()) continue;
+    const double d = pooled_observed - pooled_expected;
+    statistic += d * d / pooled_expected;
+    ++cells;
+    pooled_observed = pooled_expected = 0.0;
+  }
+  return stats::chi2_survival(statistic, cells - 1);
+}
+
+TEST(StandardNormal, ZigguratMatchesTheNormalDistribution) {
+  EXPECT_GT(normal_chi2_p_value(standard_normal), 1e-4);
+}
+
+// The test fails on normals that are slightly wrong: 1 % too wide, or without the tail
+// beyond the ziggurat's base (what a tail branch that redraws instead of sampling the tail
+// would give). Breaking standard_normal.cpp itself was also checked by hand: the wedge test
+// skipped (every wedge point kept) fails it, and so does the layer area v 1 % too small.
+TEST(StandardNormalMutation, OnePercentTooWide) {
+  EXPECT_LT(normal_chi2_p_value([](Sampler& s) { return 1.01f * standard_normal(s); }), 1e-4);
+}
+TEST(StandardNormalMutation, TailDropped) {
+  EXPECT_LT(normal_chi2_p_value([](Sampler& s) {
+              float x;
+              do x = standard_normal(s);
+              while (std::fabs(x) > 3.442619855899f);
+              return x;
+            }),
+            1e-4);
 }
 
 }  // namespace
