@@ -40,13 +40,22 @@ uint32_t pixel_of(float px, float py, int width, int height) {
 }
 
 // Every strategy of one bidirectional sample (strategies_per_mutation = all).
+// Asks for the histogram entry of the state's own pixel as soon as it is known: the
+// chains' histograms together are far larger than the caches, and record() would otherwise
+// wait for it after the paths are traced (docs/performance.md, "Against pbrt-v4").
+void prefetch_pixel(const dvec3* histogram, uint32_t pixel) {
+  if (histogram) __builtin_prefetch(histogram + pixel, 1);
+}
+
 void evaluate_all_strategies(const bdpt::SubpathSampler& paths,
                              const bdpt::StrategySelection& selection, int width, int height,
-                             PrimarySamples& u, bdpt::SampleScratch& scratch, State& out) {
+                             PrimarySamples& u, bdpt::SampleScratch& scratch,
+                             const dvec3* histogram, State& out) {
   PrimarySamples::Stream camera = u.stream(0), light = u.stream(1), connection = u.stream(2);
   const float x = static_cast<float>(width) * camera.next_1d();
   const float y = static_cast<float>(height) * camera.next_1d();
   const uint32_t own = pixel_of(x, y, width, height);
+  prefetch_pixel(histogram, own);
   bdpt::bidirectional_sample(paths, x, y, camera, light, connection, selection, scratch,
                              [&](const bdpt::Contribution& c, bool splat) {
                                out.contributions.emplace_back(
@@ -61,7 +70,7 @@ void evaluate_all_strategies(const bdpt::SubpathSampler& paths,
 // contribution divided by the probability of that choice, p(d) / (d + 2).
 void evaluate_one_strategy(const bdpt::SubpathSampler& paths, const PathDepthDistribution& depths,
                            int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch,
-                           State& out) {
+                           const dvec3* histogram, State& out) {
   PrimarySamples::Stream choice = u.stream(kSelectionStream), camera = u.stream(0),
                          light = u.stream(1), connection = u.stream(2);
   const PathDepthDistribution::Choice depth = depths.sample(choice.next_1d());
@@ -71,6 +80,7 @@ void evaluate_one_strategy(const bdpt::SubpathSampler& paths, const PathDepthDis
   const int t = strategies - s;
   const float x = static_cast<float>(width) * camera.next_1d();
   const float y = static_cast<float>(height) * camera.next_1d();
+  if (t > 1) prefetch_pixel(histogram, pixel_of(x, y, width, height));
   bdpt::Contribution c;
   if (!mlt::one_strategy_sample(paths, x, y, s, t, camera, light, connection, scratch, c)) return;
   const Color value =
@@ -153,13 +163,14 @@ double MetropolisLightTransport::Chain::b() const {
 }
 
 void MetropolisLightTransport::evaluate(int width, int height, PrimarySamples& u,
-                                        bdpt::SampleScratch& scratch, State& out) const {
+                                        bdpt::SampleScratch& scratch, State& out,
+                                        const dvec3* histogram) const {
   out.contributions.clear();
   out.y = 0.0f;
   if (multiplexed_) {
-    evaluate_one_strategy(*subpaths_, depths_, width, height, u, scratch, out);
+    evaluate_one_strategy(*subpaths_, depths_, width, height, u, scratch, histogram, out);
   } else {
-    evaluate_all_strategies(*subpaths_, selection_, width, height, u, scratch, out);
+    evaluate_all_strategies(*subpaths_, selection_, width, height, u, scratch, histogram, out);
   }
 }
 
@@ -271,7 +282,7 @@ void MetropolisLightTransport::run_chain(Chain& chain, uint64_t mutations, int w
   Counters& counters = chain.counters;
   for (uint64_t m = 0; m < mutations; ++m) {
     u.start_iteration();
-    evaluate(width, height, u, scratch, chain.proposed);
+    evaluate(width, height, u, scratch, chain.proposed, chain.histogram.data());
     const float y_now = chain.current.y, y_new = chain.proposed.y;
     const float accept = y_now > 0.0f ? std::min(1.0f, y_new / y_now) : 1.0f;
     // Expected-value splatting: both states, weighted by their chance to be next.

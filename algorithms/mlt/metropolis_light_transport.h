@@ -99,8 +99,9 @@ class MetropolisLightTransport final : public Algorithm {
   // luminance.
   void estimate_depth_distribution(int width, int height);
   void start_chains(int width, int height);
-  void evaluate(int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch,
-                State& out) const;
+  // The state u maps to; `histogram`, the chain's, only to prefetch the state's pixel.
+  void evaluate(int width, int height, PrimarySamples& u, bdpt::SampleScratch& scratch, State& out,
+                const dvec3* histogram = nullptr) const;
   void run_chain(Chain& chain, uint64_t mutations, int width, int height,
                  bdpt::SampleScratch& scratch);
   void write_film(Film& film) const;
