@@ -400,15 +400,8 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
         edge =
             bdpt::connection_edge(light[static_cast<size_t>(s - 1)], x[static_cast<size_t>(t - 1)]);
         if (t == 1) edge.camera_pdf = camera.direction_pdf(-edge.unit);
-        // The ends' densities as connect makes them (light_end, camera_end). Checked by
-        // mutation: either of camera_end's densities 3% high, or the two swapped, fails the
-        // sums below; gibench check's cornell-box gates do not see the 3% (docs/check.md).
-        if (s >= 2)
-          edge.y_bsdf =
-              bdpt::light_end(paths, light[static_cast<size_t>(s - 1)], edge.unit).densities;
-        if (t >= 2)
-          edge.z_bsdf =
-              bdpt::camera_end(paths, x[static_cast<size_t>(t - 1)], -edge.unit).densities;
+        if (s >= 2) edge.y_bsdf = bdpt::end_densities(light[static_cast<size_t>(s - 1)], edge.unit);
+        if (t >= 2) edge.z_bsdf = bdpt::end_densities(x[static_cast<size_t>(t - 1)], -edge.unit);
       }
       sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr,
                               &edge);

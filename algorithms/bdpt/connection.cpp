@@ -62,7 +62,7 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
     edge = connection_edge(vertex, z);
     // Along the edge, not along sample.wi (the same direction, rounded differently), as
     // the other strategies' weights of this path see it.
-    edge.z_bsdf = camera_end(paths, z, -edge.unit).densities;
+    edge.z_bsdf = end_densities(z, -edge.unit);
   }
   return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
                 counters);
@@ -106,9 +106,9 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
       f = paths.emitted(y, towards_camera);
       if (y.on_surface()) cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     } else {
-      const ConnectedEnd at_y = light_end(paths, y, towards_camera);
+      const BsdfBothWays at_y = paths.scattering_both_ways(y, y.to_before, towards_camera);
       f = at_y.f;
-      edge.y_bsdf = at_y.densities;
+      edge.y_bsdf = {at_y.pdf_reverse, at_y.pdf};
       cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     }
     value = y.beta * f * (cos_y * importance / edge.distance2);
@@ -123,10 +123,12 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     if (!(edge.distance2 > 0.0f)) return false;
     const vec3& y_to_z = edge.unit;
     const float distance2 = edge.distance2;
-    const ConnectedEnd at_y = light_end(paths, y, y_to_z);
-    const ConnectedEnd at_z = camera_end(paths, z, -y_to_z);
-    edge.y_bsdf = at_y.densities;
-    edge.z_bsdf = at_z.densities;
+    // Light flows from y's predecessor through y and z to z's: each end's f, and its
+    // densities towards the other end and towards its predecessor (EndDensities).
+    const BsdfBothWays at_y = paths.scattering_both_ways(y, y.to_before, y_to_z);
+    const BsdfBothWays at_z = paths.scattering_both_ways(z, -y_to_z, z.to_before);
+    edge.y_bsdf = {at_y.pdf_reverse, at_y.pdf};
+    edge.z_bsdf = {at_z.pdf, at_z.pdf_reverse};
     const Color& f_y = at_y.f;
     const Color& f_z = at_z.f;
     const float geometry = std::fabs(glm::dot(y.hit.geometric_normal, y_to_z)) *

@@ -35,16 +35,8 @@ ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
   return edge;
 }
 
-ConnectedEnd light_end(const SubpathSampler& paths, const PathVertex& y, const vec3& towards_z) {
-  const BsdfBothWays at = paths.scattering_both_ways(y, y.to_before, towards_z);
-  // at.pdf: of y's predecessor's direction given z's; at.pdf_reverse: the other way.
-  return {at.f, {at.pdf_reverse, at.pdf}};
-}
-
-ConnectedEnd camera_end(const SubpathSampler& paths, const PathVertex& z, const vec3& towards_y) {
-  const BsdfBothWays at = paths.scattering_both_ways(z, towards_y, z.to_before);
-  // at.pdf: of y's direction given z's predecessor's; at.pdf_reverse: the other way.
-  return {at.f, {at.pdf, at.pdf_reverse}};
+EndDensities end_densities(const PathVertex& v, const vec3& towards_other) {
+  return {bsdf_pdf(v.hit, v.to_before, towards_other), bsdf_pdf(v.hit, towards_other, v.to_before)};
 }
 
 void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {

@@ -60,16 +60,9 @@ struct ConnectionEdge {
 // The edge's geometry (camera_pdf and the ends' densities left for the caller: connect has
 // them from its projection and its BSDF evaluations).
 ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z);
-// A scattering end of a connection: its f in SubpathSampler::scattering's form, and its
-// densities. Light arrives at the light side's end y from y's predecessor and leaves
-// towards z; at the camera side's end z it arrives from y and leaves towards z's
-// predecessor. One BSDF call each (bsdf_evaluate_both_ways).
-struct ConnectedEnd {
-  Color f{0.0f};
-  EndDensities densities;
-};
-ConnectedEnd light_end(const SubpathSampler& paths, const PathVertex& y, const vec3& towards_z);
-ConnectedEnd camera_end(const SubpathSampler& paths, const PathVertex& z, const vec3& towards_y);
+// The densities at scattering end v, `towards_other` the unit direction to the other end:
+// bsdf_pdf both ways, the values bsdf_evaluate_both_ways gives with f.
+EndDensities end_densities(const PathVertex& v, const vec3& towards_other);
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with
