@@ -110,24 +110,6 @@ float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
   return sampling::cosine_hemisphere_pdf(glm::dot(wi, n.shading));
 }
 
-BsdfBothWays bsdf_evaluate_both_ways(const SurfaceHit& hit, const vec3& wo, const vec3& wi) {
-  const Material& material = *hit.material;
-  if (is_glossy(material))  // two frames, one for each direction: no shared work
-    return {bsdf_evaluate(hit, wo, wi), bsdf_pdf(hit, wo, wi), bsdf_pdf(hit, wi, wo)};
-  BsdfBothWays out;
-  if (material.kind != MaterialKind::Diffuse) return out;
-  const SidedNormals<vec3> n = normals_towards(hit, wo);
-  if (lambertian_reflects(n, wi)) {
-    out.f = material.albedo * kInvPi;
-    out.pdf = sampling::cosine_hemisphere_pdf(glm::dot(wi, n.shading));
-  }
-  // The reverse density sees the normals flipped to wi's side, as bsdf_pdf(hit, wi, wo).
-  const SidedNormals<vec3> m = normals_towards(hit, wi);
-  if (lambertian_reflects(m, wo))
-    out.pdf_reverse = sampling::cosine_hemisphere_pdf(glm::dot(wo, m.shading));
-  return out;
-}
-
 namespace {
 
 bool sample_glossy(const SurfaceHit& hit, const vec3& wo, float u_lobe, vec2 u, BsdfSample& out,

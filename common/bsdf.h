@@ -59,17 +59,6 @@ struct BsdfSample {
 Color bsdf_evaluate(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 // Solid-angle density with which bsdf_sample picks wi (zero for specular materials).
 float bsdf_pdf(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
-// f(wo, wi) with the densities of both directions of travel: what a bidirectional
-// connection needs at each end (its contribution, and the reverse densities of its MIS
-// weight, Veach 1997, §10.2). The same values, bit for bit, as bsdf_evaluate(hit, wo, wi),
-// bsdf_pdf(hit, wo, wi) and bsdf_pdf(hit, wi, wo), for one material lookup and, on diffuse
-// surfaces, one pair of sided normals.
-struct BsdfBothWays {
-  Color f{0.0f};
-  float pdf = 0.0f;          // of wi given wo
-  float pdf_reverse = 0.0f;  // of wo given wi
-};
-BsdfBothWays bsdf_evaluate_both_ways(const SurfaceHit& hit, const vec3& wo, const vec3& wi);
 // Samples an incident direction; false when the sample carries no energy. `u_lobe` picks
 // between reflection and refraction for dielectrics. In Importance mode the weight is the
 // adjoint's (see TransportMode); the direction and pdf are the same in both modes.

@@ -400,8 +400,6 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
         edge =
             bdpt::connection_edge(light[static_cast<size_t>(s - 1)], x[static_cast<size_t>(t - 1)]);
         if (t == 1) edge.camera_pdf = camera.direction_pdf(-edge.unit);
-        if (s >= 2) edge.y_bsdf = bdpt::end_densities(light[static_cast<size_t>(s - 1)], edge.unit);
-        if (t >= 2) edge.z_bsdf = bdpt::end_densities(x[static_cast<size_t>(t - 1)], -edge.unit);
       }
       sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr,
                               &edge);

@@ -57,13 +57,7 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   const Ray shadow =
       sample.is_delta ? view.spawn_ray_to(z.hit, sample.point)
                       : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
-  ConnectionEdge edge;
-  if (weighted) {
-    edge = connection_edge(vertex, z);
-    // Along the edge, not along sample.wi (the same direction, rounded differently), as
-    // the other strategies' weights of this path see it.
-    edge.z_bsdf = end_densities(z, -edge.unit);
-  }
+  const ConnectionEdge edge = weighted ? connection_edge(vertex, z) : ConnectionEdge{};
   return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
                 counters);
 }
@@ -106,9 +100,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
       f = paths.emitted(y, towards_camera);
       if (y.on_surface()) cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     } else {
-      const BsdfBothWays at_y = paths.scattering_both_ways(y, y.to_before, towards_camera);
-      f = at_y.f;
-      edge.y_bsdf = {at_y.pdf_reverse, at_y.pdf};
+      f = paths.scattering(y, y.to_before, towards_camera);
       cos_y = std::fabs(glm::dot(y.hit.geometric_normal, towards_camera));
     }
     value = y.beta * f * (cos_y * importance / edge.distance2);
@@ -123,14 +115,8 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     if (!(edge.distance2 > 0.0f)) return false;
     const vec3& y_to_z = edge.unit;
     const float distance2 = edge.distance2;
-    // Light flows from y's predecessor through y and z to z's: each end's f, and its
-    // densities towards the other end and towards its predecessor (EndDensities).
-    const BsdfBothWays at_y = paths.scattering_both_ways(y, y.to_before, y_to_z);
-    const BsdfBothWays at_z = paths.scattering_both_ways(z, -y_to_z, z.to_before);
-    edge.y_bsdf = {at_y.pdf_reverse, at_y.pdf};
-    edge.z_bsdf = {at_z.pdf, at_z.pdf_reverse};
-    const Color& f_y = at_y.f;
-    const Color& f_z = at_z.f;
+    const Color f_y = paths.scattering(y, y.to_before, y_to_z);
+    const Color f_z = paths.scattering(z, -y_to_z, z.to_before);
     const float geometry = std::fabs(glm::dot(y.hit.geometric_normal, y_to_z)) *
                            std::fabs(glm::dot(z.hit.geometric_normal, y_to_z)) / distance2;
     value = y.beta * f_y * f_z * z.beta * geometry;

@@ -35,10 +35,6 @@ ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
   return edge;
 }
 
-EndDensities end_densities(const PathVertex& v, const vec3& towards_other) {
-  return {bsdf_pdf(v.hit, v.to_before, towards_other), bsdf_pdf(v.hit, towards_other, v.to_before)};
-}
-
 void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {
   for (size_t j = 0; j < path.size(); ++j) {
     PathVertex& v = path[j];
@@ -68,30 +64,32 @@ float mis_weight(const SubpathSampler& sampler, const PathVertex* light, int s,
   // The four reverse densities the connection defines: SubpathSampler::pdf's values, with
   // the directions along the subpaths' edges taken from the vertices' cached edges
   // (PathVertex::to_before) and those along the connecting edge from `connection`. A
-  // surface vertex with a predecessor on its subpath scatters by its BSDF, whose densities
-  // `connection` carries (EndDensities); the camera and light vertices by their own rules
-  // (SubpathSampler::pdf): the camera by p(ω), a light vertex (s = 1) by its emission.
+  // surface vertex with a predecessor on its subpath scatters by its BSDF; the camera and
+  // light vertices by their own rules (SubpathSampler::pdf): the camera by p(ω), a light
+  // vertex (s = 1) by its emission.
   float z_reverse = 0.0f, z_before_reverse = 0.0f, y_reverse = 0.0f, y_before_reverse = 0.0f;
   if (y && z) {
     const ConnectionEdge& edge = *connection;
     const bool y_scatters = y->kind == PathVertex::Kind::Surface;
     const bool z_scatters = z->kind == PathVertex::Kind::Surface;
     if (y_scatters) {
-      if (y_before) z_reverse = across(edge.y_bsdf.towards_other, edge, *z);
+      if (y_before) z_reverse = across(bsdf_pdf(y->hit, y->to_before, edge.unit), edge, *z);
     } else {
       z_reverse = across(sampler.emission_direction_pdf(*y, edge.unit), edge, *z);
     }
     if (z_scatters) {
-      if (z_before) y_reverse = across(edge.z_bsdf.towards_other, edge, *y);
+      if (z_before) y_reverse = across(bsdf_pdf(z->hit, z->to_before, -edge.unit), edge, *y);
     } else {
       y_reverse = across(edge.camera_pdf, edge, *y);
     }
     if (z_before)
-      z_before_reverse = z_scatters ? solid_angle_to_area_before(edge.z_bsdf.towards_before, *z)
-                                    : sampler.pdf(*z, y, *z_before);
+      z_before_reverse =
+          z_scatters ? solid_angle_to_area_before(bsdf_pdf(z->hit, -edge.unit, z->to_before), *z)
+                     : sampler.pdf(*z, y, *z_before);
     if (y_before)
-      y_before_reverse = y_scatters ? solid_angle_to_area_before(edge.y_bsdf.towards_before, *y)
-                                    : sampler.pdf(*y, z, *y_before);
+      y_before_reverse =
+          y_scatters ? solid_angle_to_area_before(bsdf_pdf(y->hit, edge.unit, y->to_before), *y)
+                     : sampler.pdf(*y, z, *y_before);
   } else if (z) {
     // s = 0: the camera subpath's last vertex is on a light, its predecessor lit by it.
     z_reverse = sampler.light_origin_pdf(*z);

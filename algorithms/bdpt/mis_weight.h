@@ -43,26 +43,14 @@ void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind);
 // The edge a strategy adds from its last light-side vertex y to its last camera-side vertex
 // z (s ≥ 1, t ≥ 1): computed once by connect, for the contribution and for the densities
 // across it.
-// An end's BSDF densities (solid angle) across the connection, where the end scatters by
-// its BSDF (a surface vertex with a predecessor on its subpath): of the direction to the
-// other end given the one to its predecessor, and the other way round.
-struct EndDensities {
-  float towards_other = 0.0f;
-  float towards_before = 0.0f;
-};
 struct ConnectionEdge {
-  vec3 d{0.0f};                 // z − y
-  vec3 unit{0.0f};              // d / |d|: towards z; its negation (exact) towards y
-  float distance2 = 0.0f;       // |d|²
-  float camera_pdf = 0.0f;      // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
-  EndDensities y_bsdf, z_bsdf;  // where y / z scatters (connect has them from evaluating f)
+  vec3 d{0.0f};             // z − y
+  vec3 unit{0.0f};          // d / |d|: towards z; its negation (exact) towards y
+  float distance2 = 0.0f;   // |d|²
+  float camera_pdf = 0.0f;  // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
 };
-// The edge's geometry (camera_pdf and the ends' densities left for the caller: connect has
-// them from its projection and its BSDF evaluations).
+// The edge's geometry (camera_pdf left for the caller: connect has it from its projection).
 ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z);
-// The densities at scattering end v, `towards_other` the unit direction to the other end:
-// bsdf_pdf both ways, the values bsdf_evaluate_both_ways gives with f.
-EndDensities end_densities(const PathVertex& v, const vec3& towards_other);
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with

@@ -207,15 +207,6 @@ Color SubpathSampler::scattering(const PathVertex& v, const vec3& from, const ve
          (std::fabs(glm::dot(from, v.hit.shading_normal)) / cos_geometric);
 }
 
-BsdfBothWays SubpathSampler::scattering_both_ways(const PathVertex& v, const vec3& from,
-                                                  const vec3& to) const {
-  const float cos_geometric = std::fabs(glm::dot(from, v.hit.geometric_normal));
-  if (!(cos_geometric > 0.0f)) return BsdfBothWays{};
-  BsdfBothWays out = bsdf_evaluate_both_ways(v.hit, to, from);
-  out.f *= std::fabs(glm::dot(from, v.hit.shading_normal)) / cos_geometric;
-  return out;
-}
-
 // The two random sources the algorithms use (the header's comment).
 template void SubpathSampler::camera_subpath(float, float, Sampler&, std::vector<PathVertex>&,
                                              int64_t, WalkCounters&) const;

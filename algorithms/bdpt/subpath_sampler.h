@@ -94,9 +94,6 @@ class SubpathSampler {
   // geometric terms (geometric normals) gives the measurement contribution: f_s · |from·n_s| /
   // |from·n_g| (Veach 1997, §5.3, with shading normals; f_s when there are none).
   Color scattering(const PathVertex& v, const vec3& from, const vec3& to) const;
-  // The same, with the BSDF's densities both ways (bsdf_evaluate_both_ways): `pdf` of
-  // `from` given `to`, `pdf_reverse` of `to` given `from`; for a connection's ends.
-  BsdfBothWays scattering_both_ways(const PathVertex& v, const vec3& from, const vec3& to) const;
 
  private:
   // Extends `path` (its last vertex the ray's origin) along `ray` until the walk ends;
