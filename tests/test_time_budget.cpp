@@ -189,6 +189,18 @@ class RenderSessionTest : public ::testing::Test {
     return checkpoints;
   }
 
+  // 1000 passes under a progress meter that writes to `log`, shown or hidden
+  // (--no-progress); the meter is closed on return.
+  void run_with_meter(std::FILE* log, bool shown) {
+    ProgressMeter meter("box", "pass", "passes", log, false, shown);
+    RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
+    session.show_progress(&meter);
+    session.prepare(Settings{}, 1);
+    session.run(Budget::of_samples(1000), CheckpointSchedule::final_only());
+    progress_ = session.progress();
+    EXPECT_EQ(session.film().total_samples(), 12u * progress_.passes);
+  }
+
   Scene scene_;
   std::unique_ptr<SceneView> view_;
   std::vector<int> calls_;
@@ -245,15 +257,8 @@ TEST_F(RenderSessionTest, InterruptStopsTheRunBetweenCalls) {
 TEST_F(RenderSessionTest, ShownOnAMeterCallsAreShortAndReported) {
   std::FILE* log = std::tmpfile();
   ASSERT_NE(log, nullptr);
-  {
-    ProgressMeter meter("box", "pass", "passes", log, false, true);
-    RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
-    session.show_progress(&meter);
-    session.prepare(Settings{}, 1);
-    session.run(Budget::of_samples(1000), CheckpointSchedule::final_only());
-    EXPECT_EQ(session.progress().passes, 1000u);
-    EXPECT_EQ(session.film().total_samples(), 12u * 1000u);
-  }
+  run_with_meter(log, true);
+  EXPECT_EQ(progress_.passes, 1000u);
   EXPECT_EQ(calls_.front(), 1);
   EXPECT_GE(calls_.size(), 100u);
   for (const int passes : calls_) EXPECT_LE(passes, 10);
@@ -272,15 +277,9 @@ TEST_F(RenderSessionTest, ShownOnAMeterCallsAreShortAndReported) {
 TEST_F(RenderSessionTest, HiddenMeterLeavesOneCall) {
   std::FILE* log = std::tmpfile();
   ASSERT_NE(log, nullptr);
-  {
-    ProgressMeter meter("box", "pass", "passes", log, false, false);
-    RenderSession session(*view_, std::make_unique<CountingAlgorithm>(0.0, &calls_), 1);
-    session.show_progress(&meter);
-    session.prepare(Settings{}, 1);
-    session.run(Budget::of_samples(1000), CheckpointSchedule::final_only());
-    EXPECT_EQ(session.progress().passes, 1000u);
-    EXPECT_EQ(session.progress().advance_calls, 1u);
-  }
+  run_with_meter(log, false);
+  EXPECT_EQ(progress_.passes, 1000u);
+  EXPECT_EQ(progress_.advance_calls, 1u);
   std::fclose(log);
   EXPECT_EQ(calls_, std::vector<int>{1000});
 }
