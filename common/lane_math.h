@@ -74,8 +74,10 @@ inline float select(bool mask, float a, float b) {
 inline double select(bool mask, double a, double b) {
   return mask ? a : b;
 }
+// Lane by lane: `mask ? a : b` on whole vectors compiles to a select of their addresses
+// through memory.
 inline vec3 select(bool mask, const vec3& a, const vec3& b) {
-  return mask ? a : b;
+  return vec3(mask ? a.x : b.x, mask ? a.y : b.y, mask ? a.z : b.z);
 }
 inline dvec3 select(bool mask, const dvec3& a, const dvec3& b) {
   return mask ? a : b;
@@ -88,6 +90,10 @@ inline double sqrt(double v) {
 }
 inline float abs(float v) {
   return std::fabs(v);
+}
+// Not glm::abs, whose `x >= 0 ? x : -x` compiles to a branch per component (and keeps −0).
+inline vec3 abs(const vec3& v) {
+  return vec3(std::fabs(v.x), std::fabs(v.y), std::fabs(v.z));
 }
 inline float max(float a, float b) {
   return std::max(a, b);

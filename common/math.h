@@ -41,20 +41,26 @@ inline float luminance(const Color& c) {
 
 // The float adjacent to v on the side that `side`'s sign points to (v itself when side is
 // zero or NaN; the smallest subnormal of that sign when v is ±0): std::nextafter(v, ±∞)
-// without the library call, and without branches — offsets step away from surfaces whose
-// sides change from hit to hit. Away from zero adds one to v's bits, towards it subtracts
-// one: the two signs agree or they do not.
+// without the library call. Away from zero adds one to v's bits, towards it subtracts one:
+// the two signs agree or they do not. Written on the bits: the two rare cases (v = ±0, no
+// side) become predictable integer tests, where float comparisons feeding a `?:` cost more
+// (blending with all-ones masks instead measured no faster, with more instructions).
 inline float next_float_towards(float v, float side) {
   const uint32_t b = std::bit_cast<uint32_t>(v);
-  const uint32_t towards_zero = (b ^ std::bit_cast<uint32_t>(side)) >> 31;
-  const float stepped = std::bit_cast<float>(b + 1u - 2u * towards_zero);
-  const float from_zero = std::copysign(0x1p-149f, side);
-  const float moved = v == 0.0f ? from_zero : stepped;
-  return side > 0.0f || side < 0.0f ? moved : v;
+  const uint32_t side_bits = std::bit_cast<uint32_t>(side);
+  const uint32_t towards_zero = (b ^ side_bits) >> 31;
+  const uint32_t stepped = b + 1u - 2u * towards_zero;
+  const uint32_t from_zero = (side_bits & 0x80000000u) | 1u;
+  const uint32_t moved = (b << 1) == 0u ? from_zero : stepped;
+  // side is neither ±0 nor NaN: its magnitude's bits lie in [1, +∞'s].
+  const bool has_side = (side_bits & 0x7fffffffu) - 1u < 0x7f800000u;
+  return std::bit_cast<float>(has_side ? moved : b);
 }
 
+// `&` rather than `&&`: one test of three comparisons, not three branches, which a path's
+// throughputs and BSDF values make unpredictable.
 inline bool is_black(const Color& c) {
-  return c.r == 0.0f && c.g == 0.0f && c.b == 0.0f;
+  return (c.r == 0.0f) & (c.g == 0.0f) & (c.b == 0.0f);
 }
 
 inline bool is_finite(const vec3& v) {

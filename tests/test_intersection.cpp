@@ -271,7 +271,7 @@ TEST(RaySpawn, NextFloatTowardsIsNextafterBySign) {
   const std::vector<float> values = {0.0f,      -0.0f,           1.0f,      -1.0f,
                                      0x1p-149f, -0x1p-149f,      0x1p-126f, 3.5e-20f,
                                      -7.25e12f, 0x1.fffffep127f, 480.37f};
-  const std::vector<float> sides = {2.0f, -2.0f, 0.0f, -0.0f, 1e-30f, -1e-30f, nan};
+  const std::vector<float> sides = {2.0f, -2.0f, 0.0f, -0.0f, 1e-30f, -1e-30f, nan, inf, -inf};
   for (float v : values) {
     for (float side : sides) {
       const float expected = side > 0.0f   ? std::nextafter(v, inf)

@@ -9,6 +9,7 @@
 // `delta` and no strategy connects at it.
 #pragma once
 
+#include <bit>
 #include <cstdint>
 
 #include "common/accel.h"
@@ -47,10 +48,15 @@ struct PathVertex {
   float mis_sum = 0.0f;
 
   const vec3& position() const { return hit.position; }
-  // The vertex lies on a surface: densities converted to it carry its cosine.
+  // The vertex lies on a surface: densities converted to it carry its cosine. A normal of
+  // all zeros (±0) marks a point; the test is on the bits with the signs shifted out, since
+  // `x != 0 || y != 0 || z != 0` branches on each component, and axis-aligned normals make
+  // those branches unpredictable.
   bool on_surface() const {
-    return hit.geometric_normal.x != 0.0f || hit.geometric_normal.y != 0.0f ||
-           hit.geometric_normal.z != 0.0f;
+    const uint32_t bits = std::bit_cast<uint32_t>(hit.geometric_normal.x) |
+                          std::bit_cast<uint32_t>(hit.geometric_normal.y) |
+                          std::bit_cast<uint32_t>(hit.geometric_normal.z);
+    return (bits << 1) != 0u;
   }
 };
 
