@@ -54,9 +54,14 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   vertex.light = static_cast<int32_t>(picked);
   vertex.delta_light = sample.is_delta;
   vertex.pdf_forward = paths.light_origin_pdf(vertex);
-  const Ray shadow =
-      sample.is_delta ? view.spawn_ray_to(z.hit, sample.point)
-                      : view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error);
+  // The spawn routines write the ray in place (a Ray returned and copied went through
+  // memory and stalled its wide loads on the narrow stores, as connection_edge's note says).
+  Ray shadow;
+  if (sample.is_delta) {
+    view.spawn_ray_to(z.hit, sample.point, shadow);
+  } else {
+    view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error, shadow);
+  }
   const ConnectionEdge edge = weighted ? connection_edge(vertex, z) : ConnectionEdge{};
   return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
                 counters);
@@ -105,7 +110,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     }
     value = y.beta * f * (cos_y * importance / edge.distance2);
     if (is_black(value)) return false;
-    shadow = view.spawn_ray_to(y.hit, cam.position());
+    view.spawn_ray_to(y.hit, cam.position(), shadow);
   } else {
     // Join a light subpath vertex and a camera subpath vertex.
     const PathVertex& y = light[s - 1];
@@ -121,7 +126,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
                            std::fabs(glm::dot(z.hit.geometric_normal, y_to_z)) / distance2;
     value = y.beta * f_y * f_z * z.beta * geometry;
     if (is_black(value)) return false;
-    shadow = view.spawn_ray_to(y.hit, z.position(), z.hit.geometric_normal, z.hit.position_error);
+    view.spawn_ray_to(y.hit, z.position(), z.hit.geometric_normal, z.hit.position_error, shadow);
   }
 
   return finish(paths, light, s, camera, t, nullptr, &edge, value,

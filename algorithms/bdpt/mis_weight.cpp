@@ -27,14 +27,6 @@ float across(float pdf_solid_angle, const ConnectionEdge& edge, const PathVertex
 
 }  // namespace
 
-ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
-  ConnectionEdge edge;
-  edge.d = z.position() - y.position();
-  edge.distance2 = glm::dot(edge.d, edge.d);
-  edge.unit = edge.d / std::sqrt(edge.distance2);
-  return edge;
-}
-
 void accumulate_mis_sums(std::vector<PathVertex>& path, SubpathKind kind) {
   for (size_t j = 0; j < path.size(); ++j) {
     PathVertex& v = path[j];

@@ -50,7 +50,15 @@ struct ConnectionEdge {
   float camera_pdf = 0.0f;  // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
 };
 // The edge's geometry (camera_pdf left for the caller: connect has it from its projection).
-ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z);
+// Inline: returned from a call, the struct went through memory in scalar stores and came
+// back in wider loads, which wait for the stores (a failed store-to-load forward).
+inline ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
+  ConnectionEdge edge;
+  edge.d = z.position() - y.position();
+  edge.distance2 = glm::dot(edge.d, edge.d);
+  edge.unit = edge.d / std::sqrt(edge.distance2);
+  return edge;
+}
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
 // `sampled_light` when s = 1 and it is given) joined to the first t of `camera`, both with

@@ -148,7 +148,8 @@ void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& samp
       beta /= q;
     }
     if (is_black(beta)) return;
-    ray = view_.spawn_ray(hit, scattered.wi);
+    // Written in place: a Ray returned and copied in stalls on store forwarding (mis_weight.h).
+    view_.spawn_ray(hit, scattered.wi, ray);
   }
 }
 

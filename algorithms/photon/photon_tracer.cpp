@@ -63,7 +63,7 @@ void trace_one(const SceneView& view, const EmittedPhoton& emitted, Sampler& sam
     } else {
       diffuse_before = true;
     }
-    ray = view.spawn_ray(hit, scattered.wi);
+    view.spawn_ray(hit, scattered.wi, ray);
   }
 }
 

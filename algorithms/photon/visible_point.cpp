@@ -33,7 +33,7 @@ VisiblePoint trace_to_diffuse(const SceneView& view, Ray ray, Sampler& sampler, 
     if (!bsdf_sample(hit, wo, u_lobe, u_direction, scattered)) return out;
     throughput *= scattered.weight;  // radiance transport: includes the 1/η² of refraction
     if (is_black(throughput)) return out;
-    ray = view.spawn_ray(hit, scattered.wi);
+    view.spawn_ray(hit, scattered.wi, ray);
   }
 }
 
