@@ -397,8 +397,8 @@ std::vector<double> weight_sums_of_random_paths(float scale_density) {
       if (t >= 2 && s >= 1 && x[static_cast<size_t>(t - 1)].delta) continue;
       bdpt::ConnectionEdge edge;
       if (s > 0) {
-        edge =
-            bdpt::connection_edge(light[static_cast<size_t>(s - 1)], x[static_cast<size_t>(t - 1)]);
+        bdpt::connection_edge(light[static_cast<size_t>(s - 1)], x[static_cast<size_t>(t - 1)],
+                              edge);
         if (t == 1) edge.camera_pdf = camera.direction_pdf(-edge.unit);
       }
       sum += bdpt::mis_weight(paths, light.data(), s, x.data(), t, s == 1 ? &light[0] : nullptr,

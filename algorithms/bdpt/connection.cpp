@@ -62,7 +62,8 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   } else {
     view.spawn_ray_to(z.hit, sample.point, sample.normal, sample.point_error, shadow);
   }
-  const ConnectionEdge edge = weighted ? connection_edge(vertex, z) : ConnectionEdge{};
+  ConnectionEdge edge;
+  if (weighted) connection_edge(vertex, z, edge);
   return finish(paths, nullptr, 1, camera, t, &vertex, &edge, value, &shadow, weighted, out,
                 counters);
 }
@@ -93,7 +94,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     // here (and pbrt-v4), the camera does not see it.
     if (y.delta || y.delta_light) return false;
     const Camera& cam = paths.camera();
-    edge = connection_edge(y, camera[0]);  // camera[0] lies at the pinhole
+    connection_edge(y, camera[0], edge);  // camera[0] lies at the pinhole
     const vec3& towards_camera = edge.unit;
     // W_e cos θ_camera, and the pixel the direction falls in (zero outside the image).
     edge.camera_pdf = cam.direction_pdf(-towards_camera, out.raster);
@@ -116,7 +117,7 @@ bool connect(const SubpathSampler& paths, const PathVertex* light, int s, const 
     const PathVertex& y = light[s - 1];
     const PathVertex& z = camera[t - 1];
     if (y.delta || z.delta) return false;
-    edge = connection_edge(y, z);
+    connection_edge(y, z, edge);
     if (!(edge.distance2 > 0.0f)) return false;
     const vec3& y_to_z = edge.unit;
     const float distance2 = edge.distance2;

@@ -49,15 +49,14 @@ struct ConnectionEdge {
   float distance2 = 0.0f;   // |d|²
   float camera_pdf = 0.0f;  // t = 1: the camera's p(ω) towards y (Camera::direction_pdf)
 };
-// The edge's geometry (camera_pdf left for the caller: connect has it from its projection).
-// Inline: returned from a call, the struct went through memory in scalar stores and came
-// back in wider loads, which wait for the stores (a failed store-to-load forward).
-inline ConnectionEdge connection_edge(const PathVertex& y, const PathVertex& z) {
-  ConnectionEdge edge;
+// The edge's geometry, written into `edge` (camera_pdf left for the caller: connect has it
+// from its projection). In place and inline: a struct returned or assigned from a temporary
+// went through memory in scalar stores and came back in wider loads, which wait for the
+// stores (a failed store-to-load forward).
+inline void connection_edge(const PathVertex& y, const PathVertex& z, ConnectionEdge& edge) {
   edge.d = z.position() - y.position();
   edge.distance2 = glm::dot(edge.d, edge.d);
   edge.unit = edge.d / std::sqrt(edge.distance2);
-  return edge;
 }
 
 // w_s for strategy (s, t): the first s vertices of `light` (light[0] the light vertex, or
