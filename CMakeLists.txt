@@ -29,6 +29,14 @@ if(GIBENCH_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
+# GCC's generic x86-64 tuning inlines a memset of known size from 33 bytes up as `rep stosq`,
+# whose start-up costs tens of cycles on AMD Zen: every default-constructed path vertex (136
+# bytes) paid it. Unrolled vector stores up to 256 bytes instead (docs/performance.md,
+# "Round 8").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  add_compile_options(-mmemset-strategy=unrolled_loop:256:noalign,libcall:-1:noalign)
+endif()
+
 # One INTERFACE target carries the warning flags; every gibench target links it.
 add_library(gibench_warnings INTERFACE)
 target_compile_options(gibench_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -418,6 +419,26 @@ TEST(BdptMisWeights, SumToOneOverTheStrategiesOfRandomPaths) {
   for (double sum : weight_sums_of_random_paths(2.0f))
     worst = std::max(worst, std::fabs(sum - 1.0));
   EXPECT_GT(worst, 0.05);
+}
+
+// on_surface tests the normal's bits: a point (a normal of zeros, of either sign) is not on a
+// surface; any other normal, however small, and a NaN one are, as `x != 0 || y != 0 || z != 0`
+// says.
+TEST(BdptPathVertex, OnSurfaceIsAnyNonZeroNormalComponent) {
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const auto on_surface = [](float x, float y, float z) {
+    bdpt::PathVertex v;
+    v.hit.geometric_normal = vec3(x, y, z);
+    return v.on_surface();
+  };
+  EXPECT_FALSE(on_surface(0.0f, 0.0f, 0.0f));
+  EXPECT_FALSE(on_surface(-0.0f, 0.0f, -0.0f));
+  EXPECT_FALSE(on_surface(-0.0f, -0.0f, -0.0f));
+  EXPECT_TRUE(on_surface(0.0f, -1.0f, 0.0f));
+  EXPECT_TRUE(on_surface(-0.0f, -0.0f, 0x1p-149f));
+  EXPECT_TRUE(on_surface(-0x1p-149f, 0.0f, 0.0f));
+  EXPECT_TRUE(on_surface(0.0f, nan, 0.0f));
+  EXPECT_TRUE(on_surface(0.6f, 0.0f, -0.8f));
 }
 
 TEST(Bdpt, RendersThePointLightCausticOfTheSppmPin) {
