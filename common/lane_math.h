@@ -12,7 +12,9 @@
 //
 // The scalar overloads are the library functions the scalar code always called (std::max is
 // `a < b ? b : a`, whose NaN and signed-zero cases simd4.h's max copies), so instantiating a
-// template for float changes no bit of the scalar code.
+// template for float changes no bit of the scalar code. One exception: abs of a vec3 is
+// std::fabs per component, not glm::abs (`x >= 0 ? x : -x`, a branch per component that
+// keeps −0); the two differ only in the sign of a zero, where fabs agrees with simd4::abs.
 #pragma once
 
 #include <algorithm>
@@ -91,7 +93,7 @@ inline double sqrt(double v) {
 inline float abs(float v) {
   return std::fabs(v);
 }
-// Not glm::abs, whose `x >= 0 ? x : -x` compiles to a branch per component (and keeps −0).
+// Not glm::abs (the header's note): its branches follow a normal's signs and mispredict.
 inline vec3 abs(const vec3& v) {
   return vec3(std::fabs(v.x), std::fabs(v.y), std::fabs(v.z));
 }
