@@ -94,8 +94,11 @@ class SceneView {
   Ray spawn_ray_to(const SurfaceHit& hit, const vec3& target) const;
   Ray spawn_ray_to(const SurfaceHit& hit, const vec3& target, const vec3& target_normal,
                    const vec3& target_error) const;
-  // The same three, writing the ray into `out` (a slot of the next stream call's buffer)
-  // instead of returning it.
+  // The same three, writing the ray into `out` (a slot of the next stream call's buffer, or
+  // a ray that already exists) instead of returning it. Assigning a returned Ray to an
+  // existing one copies it through memory, written in narrow stores and read back in wider
+  // loads that wait for them (a failed store-to-load forward, docs/performance.md, round 8):
+  // on a hot path, use these.
   void spawn_ray(const SurfaceHit& hit, const vec3& direction, Ray& out) const;
   void spawn_ray_to(const SurfaceHit& hit, const vec3& target, Ray& out) const;
   void spawn_ray_to(const SurfaceHit& hit, const vec3& target, const vec3& target_normal,

@@ -54,8 +54,7 @@ bool connect_light_sample(const SubpathSampler& paths, const PathVertex* camera,
   vertex.light = static_cast<int32_t>(picked);
   vertex.delta_light = sample.is_delta;
   vertex.pdf_forward = paths.light_origin_pdf(vertex);
-  // The spawn routines write the ray in place (a Ray returned and copied went through
-  // memory and stalled its wide loads on the narrow stores, as connection_edge's note says).
+  // Written in place (accel.h's spawn routines: a returned Ray copied in stalls).
   Ray shadow;
   if (sample.is_delta) {
     view.spawn_ray_to(z.hit, sample.point, shadow);

@@ -148,7 +148,7 @@ void SubpathSampler::walk(Ray ray, Color beta, float pdf_direction, Random& samp
       beta /= q;
     }
     if (is_black(beta)) return;
-    // Written in place: a Ray returned and copied in stalls on store forwarding (mis_weight.h).
+    // Written in place (accel.h's spawn routines: a returned Ray copied in stalls).
     view_.spawn_ray(hit, scattered.wi, ray);
   }
 }
