@@ -7,7 +7,7 @@ add_library(gibench_algorithms STATIC
   bdpt/subpath_sampler.cpp
   mlt/metropolis_light_transport.cpp
   mlt/path_depth_distribution.cpp
-  path/diffuse_vertices_x4.cpp
+  path/diffuse_vertices_lanes.cpp
   path/path_tracer.cpp
   radiosity/coincident_surfaces.cpp
   radiosity/form_factors.cpp
@@ -28,10 +28,11 @@ add_library(gibench_algorithms STATIC
   whitted/specular_branches.cpp
   whitted/whitted_ray_tracer.cpp
 )
-# The four-lane kernel's double lanes (simd4::D4, for the ray-sphere quadratic) are 32-byte
-# vectors passed by value between inline functions, which GCC notes (-Wpsabi) would change the
-# ABI between builds with and without AVX; no such call leaves this translation unit.
-set_source_files_properties(path/diffuse_vertices_x4.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+# The lane kernel's double lanes (simd.h's Double, for the ray-sphere quadratic) are 32- and
+# 64-byte vectors passed by value between inline functions, which GCC notes (-Wpsabi) would
+# change the ABI between builds with and without AVX; no such call leaves this translation
+# unit.
+set_source_files_properties(path/diffuse_vertices_lanes.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_link_libraries(gibench_algorithms PUBLIC gibench_common PRIVATE gibench_warnings)
 # Photon maps: nanoflann's header-only kd-tree (Debian libnanoflann-dev).
 find_package(nanoflann REQUIRED)

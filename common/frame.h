@@ -1,5 +1,5 @@
-// Orthonormal frame around a unit normal n (local z), for one lane (vec3) or four
-// (simd4::V3) from one body (lane_math.h). Duff et al., "Building an Orthonormal Basis,
+// Orthonormal frame around a unit normal n (local z), for one lane (vec3) or four or eight
+// (simd.h's Lanes3) from one body (lane_math.h). Duff et al., "Building an Orthonormal Basis,
 // Revisited", JCGT 6(1), 2017, listing 3: branchless and continuous except at n.z = −0 / +0.
 #pragma once
 

@@ -1,7 +1,7 @@
-// The Lambertian (diffuse) reflection's pieces that bsdf.cpp and the path tracer's four-lane
-// kernel (algorithms/path/diffuse_vertices_x4.cpp) share, for one lane (vec3) or four
-// (simd4::V3) from one body (lane_math.h): f = ρ/π and cosine-weighted sampling (Malley's
-// method, sampling.h) above the side of the surface that wo is on.
+// The Lambertian (diffuse) reflection's pieces that bsdf.cpp and the path tracer's lane
+// kernel (algorithms/path/diffuse_vertices_lanes.cpp) share, for one lane (vec3) or four or
+// eight (simd.h's Lanes3) from one body (lane_math.h): f = ρ/π and cosine-weighted sampling
+// (Malley's method, sampling.h) above the side of the surface that wo is on.
 #pragma once
 
 #include "common/frame.h"

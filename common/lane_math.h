@@ -1,20 +1,20 @@
 // The arithmetic that gibench's generic math is written in, for one lane (float, vec3,
-// bool) and for four (simd4.h's F4, V3, I4), so that one template body serves the scalar
-// code and the four-lane kernels and gives both the same bits (docs/performance.md, "Four
-// lanes, one source").
+// bool) and for four or eight (simd.h's F4, V3, I4 and F8, V8, I8), so that one template
+// body serves the scalar code and the lane kernels and gives all of them the same bits
+// (docs/performance.md, "Four lanes, one source").
 //
 // A template body brings these names in with `using namespace lane;` and is written in the
 // scalar code's order of operations. It may not branch on a number: a condition becomes a
-// mask (bool or I4, combined with &&, || and !, which GCC defines lane by lane for vector
+// mask (bool or I4/I8, combined with &&, || and !, which GCC defines lane by lane for vector
 // masks), and `select(mask, a, b)` takes mask ? a : b. Both sides of a select are computed,
 // so a scalar instance computes what its old early return skipped; where that cost matters,
 // the scalar caller tests the mask first.
 //
 // The scalar overloads are the library functions the scalar code always called (std::max is
-// `a < b ? b : a`, whose NaN and signed-zero cases simd4.h's max copies), so instantiating a
+// `a < b ? b : a`, whose NaN and signed-zero cases simd.h's max copies), so instantiating a
 // template for float changes no bit of the scalar code. One exception: abs of a vec3 is
 // std::fabs per component, not glm::abs (`x >= 0 ? x : -x`, a branch per component that
-// keeps −0); the two differ only in the sign of a zero, where fabs agrees with simd4::abs.
+// keeps −0); the two differ only in the sign of a zero, where fabs agrees with simd::abs.
 #pragma once
 
 #include <algorithm>
@@ -23,7 +23,7 @@
 #include <utility>
 
 #include "common/math.h"
-#include "common/simd4.h"
+#include "common/simd.h"
 
 namespace gibench::lane {
 
@@ -38,13 +38,13 @@ struct Types<float> {
   using DVec3 = dvec3;
   using DMask = bool;
 };
-template <>
-struct Types<simd4::F4> {
-  using Vec3 = simd4::V3;
-  using Mask = simd4::I4;
-  using Double = simd4::D4;
-  using DVec3 = simd4::D3;
-  using DMask = simd4::L4;
+template <simd::FloatLanes F>
+struct Types<F> {
+  using Vec3 = simd::Lanes3<F>;
+  using Mask = typename simd::LanesFor<F>::Mask;
+  using Double = typename simd::LanesFor<F>::Double;
+  using DVec3 = simd::Lanes3<Double>;
+  using DMask = typename simd::LanesFor<F>::DMask;
 };
 template <class F>
 using Vec3Of = typename Types<F>::Vec3;
@@ -64,8 +64,7 @@ inline T splat(double v) {
     return static_cast<T>(v);
   } else {
     using Element = std::remove_reference_t<decltype(std::declval<T>()[0])>;
-    const Element e = static_cast<Element>(v);
-    return T{e, e, e, e};
+    return simd::splat<T>(static_cast<Element>(v));
   }
 }
 
@@ -141,25 +140,25 @@ using gibench::next_float_towards;
 using gibench::safe_sqrt;
 using glm::dot;
 
-// ---- Four lanes.
-using simd4::abs;
-using simd4::copysign;
-using simd4::copysign_one;
-using simd4::cos;
-using simd4::dot;
-using simd4::fmax;
-using simd4::fmin;
-using simd4::is_finite;
-using simd4::max;
-using simd4::max_component;
-using simd4::min;
-using simd4::narrow;
-using simd4::next_float_towards;
-using simd4::safe_sqrt;
-using simd4::select;
-using simd4::sin;
-using simd4::sqrt;
-using simd4::widen;
+// ---- Four or eight lanes.
+using simd::abs;
+using simd::copysign;
+using simd::copysign_one;
+using simd::cos;
+using simd::dot;
+using simd::fmax;
+using simd::fmin;
+using simd::is_finite;
+using simd::max;
+using simd::max_component;
+using simd::min;
+using simd::narrow;
+using simd::next_float_towards;
+using simd::safe_sqrt;
+using simd::select;
+using simd::sin;
+using simd::sqrt;
+using simd::widen;
 
 // ---- Written once for both.
 // glm::normalize's v · (1/√(v·v)); for vec3, glm's own (found by argument-dependent lookup,

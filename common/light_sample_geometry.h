@@ -1,8 +1,8 @@
 // Where a light sample lands on an emitting triangle or sphere, and its solid-angle density,
-// for one shading point (float, vec3) or four (simd4's lanes) from one body (lane_math.h):
-// LightSampler::sample (lights.cpp) runs these for one, the path tracer's four-lane kernel
-// (algorithms/path/diffuse_vertices_x4.cpp) for four. A condition under which the scalar
-// code returns "no sample" is the mask `valid`.
+// for one shading point (float, vec3) or four or eight (simd.h's lanes) from one body
+// (lane_math.h): LightSampler::sample (lights.cpp) runs these for one, the path tracer's lane
+// kernel (algorithms/path/diffuse_vertices_lanes.cpp) for four or eight. A condition under which
+// the scalar code returns "no sample" is the mask `valid`.
 #pragma once
 
 #include "common/frame.h"

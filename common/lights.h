@@ -64,7 +64,7 @@ class LightSampler {
   // The cumulative selection probabilities, one per light, the last exactly 1.
   const std::vector<float>& cumulative_probabilities() const { return cdf_; }
   // The emitter that light `light` (from `pick`) is, when `sample` samples it from `from`
-  // by one of the bodies in light_sample_geometry.h that the path tracer's four-lane kernel
+  // by one of the bodies in light_sample_geometry.h that the path tracer's lane kernel
   // shares: a triangle (by area), or a sphere that `from` is outside of (by its cone).
   // nullptr for every other light, and for a sphere seen from on or inside it.
   const Emitter* lane_emitter(size_t light, const vec3& from) const {

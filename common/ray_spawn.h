@@ -61,7 +61,7 @@ inline vec3 transformed_point_error(const mat4& m, const vec3& p, const vec3& er
 // has an exact y (and a zero y-error) can still be re-hit at t ≈ 0. The bound is therefore
 // made isotropic, its largest component applied along every axis.
 //
-// One body for one lane (vec3) and four (simd4::V3), lane_math.h.
+// One body for one lane (vec3) and four or eight (simd.h's Lanes3), lane_math.h.
 template <class V>
 inline V offset_ray_origin(const V& p, const V& error, const V& n, const V& towards) {
   using namespace lane;

@@ -1,5 +1,5 @@
 // The ray-sphere quadratic |o + t·d − c|² = r², for one ray (float inputs, double
-// arithmetic) or four (simd4's lanes) from one body (lane_math.h).
+// arithmetic) or four or eight (simd.h's lanes) from one body (lane_math.h).
 //
 // Computed in double with the cancellation-free form of Haines et al., "Precision
 // Improvements for Ray/Sphere Intersection", Ray Tracing Gems (2019), ch. 7: the

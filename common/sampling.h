@@ -4,8 +4,9 @@
 // never returns NaN. Checked by χ² tests in tests/test_sampling.cpp.
 //
 // The warps on the path tracer's hot path are templates over the number type, written once
-// for one lane (float, vec3) and four (simd4::F4, V3) with lane_math.h's vocabulary, so the
-// four-lane kernel (algorithms/path/diffuse_vertices_x4.cpp) runs these very bodies.
+// for one lane (float, vec3) and four or eight (simd.h's F4, V3, F8, V8) with lane_math.h's
+// vocabulary, so the lane kernel (algorithms/path/diffuse_vertices_lanes.cpp) runs these
+// very bodies.
 #pragma once
 
 #include <algorithm>

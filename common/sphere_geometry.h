@@ -15,7 +15,7 @@ namespace gibench {
 RTCGeometry create_sphere_geometry(RTCDevice device, const Sphere* sphere);
 
 // Both roots t0 ≤ t1 of the ray-sphere quadratic, or nothing when the ray misses: in double,
-// free of cancellation (ray_sphere.h, which the path tracer's four-lane kernel shares).
+// free of cancellation (ray_sphere.h, which the path tracer's lane kernel shares).
 // `direction` need not be unit length (instanced rays are not).
 struct SphereRoots {
   double t0, t1;

@@ -21,6 +21,9 @@ gibench_add_test(test_mitsuba_xml unit test_mitsuba_xml.cpp)
 gibench_add_test(test_mitsuba_xml_export unit test_mitsuba_xml_export.cpp)
 gibench_add_test(test_camera unit test_camera.cpp)
 gibench_add_test(test_intersection unit test_intersection.cpp)
+# Its eight-lane checks return simd.h's 32-byte vectors from inline functions (-Wpsabi: the
+# ABI would differ with AVX; no such call leaves the file).
+set_source_files_properties(test_intersection.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 gibench_add_test(test_bsdf statistical test_bsdf.cpp)
 gibench_add_test(test_glossy_bsdf statistical test_glossy_bsdf.cpp)
 gibench_add_test(test_film unit test_film.cpp)

@@ -11,7 +11,7 @@
 #include "common/accel.h"
 #include "common/frame.h"
 #include "common/ray_spawn.h"
-#include "common/simd4.h"
+#include "common/simd.h"
 #include "common/sphere_geometry.h"
 #include "common/torus_geometry.h"
 #include "scene_builders.h"
@@ -263,7 +263,7 @@ TEST(RaySpawn, OffsetExceedsTheErrorBoundAndScalesWithThePoint) {
   }
 }
 
-// The origin's last step, for one lane and four: std::nextafter towards ±∞ by the side's
+// The origin's last step, for one lane, four and eight: std::nextafter towards ±∞ by the side's
 // sign, the value itself for a zero or NaN side, the smallest subnormal from ±0.
 TEST(RaySpawn, NextFloatTowardsIsNextafterBySign) {
   const float inf = std::numeric_limits<float>::infinity();
@@ -280,13 +280,20 @@ TEST(RaySpawn, NextFloatTowardsIsNextafterBySign) {
       const float one = next_float_towards(v, side);
       EXPECT_EQ(std::bit_cast<uint32_t>(one), std::bit_cast<uint32_t>(expected))
           << v << " towards " << side;
-      const simd4::F4 four =
-          simd4::next_float_towards(simd4::splat(v), simd4::F4{side, -1.0f, 0.0f, 1.0f});
+      const simd::F4 four =
+          simd::next_float_towards(simd::splat<simd::F4>(v), simd::F4{side, -1.0f, 0.0f, 1.0f});
       EXPECT_EQ(std::bit_cast<uint32_t>(four[0]), std::bit_cast<uint32_t>(expected))
           << v << " towards " << side << " (lanes)";
       EXPECT_EQ(four[1], std::nextafter(v, -inf)) << v;
       EXPECT_EQ(std::bit_cast<uint32_t>(four[2]), std::bit_cast<uint32_t>(v)) << v;
       EXPECT_EQ(four[3], std::nextafter(v, inf)) << v;
+      const simd::F8 eight = simd::next_float_towards(
+          simd::splat<simd::F8>(v), simd::F8{-1.0f, 0.0f, 1.0f, 0.0f, side, 1.0f, 0.0f, side});
+      EXPECT_EQ(std::bit_cast<uint32_t>(eight[4]), std::bit_cast<uint32_t>(expected))
+          << v << " towards " << side << " (eight lanes)";
+      EXPECT_EQ(std::bit_cast<uint32_t>(eight[7]), std::bit_cast<uint32_t>(expected)) << v;
+      EXPECT_EQ(eight[0], std::nextafter(v, -inf)) << v;
+      EXPECT_EQ(eight[5], std::nextafter(v, inf)) << v;
     }
   }
 }

@@ -2,6 +2,10 @@
 // paired with a deliberately broken input that it must reject.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+#include <string>
+#include <vector>
+
 #include "algorithms/path/path_tracer.h"
 #include "analytic_scenes.h"
 #include "common/camera.h"
@@ -212,11 +216,12 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 }
 
 // advance() moves a tile's paths together, one vertex per step, through Embree stream calls,
-// and shades diffuse vertices lit by emitting triangles or spheres four at a time in SSE lanes
-// (diffuse_vertices_x4.cpp, the templates of light_sample_geometry.h and sampling.h
-// instantiated for simd4's F4); radiance() traces one path alone with single-ray queries and
+// and shades diffuse vertices lit by emitting triangles or spheres four or eight at a time in
+// SIMD lanes (diffuse_vertices_lanes.cpp, the templates of light_sample_geometry.h and
+// sampling.h instantiated for simd.h's F4 and F8; each width this CPU runs is checked);
+// radiance() traces one path alone with single-ray queries and
 // the scalar steps (the same templates for float). Both compute the same thing in the same
-// order, so every pixel's sums must agree bit for bit. The cases cover the four-lane kernel's
+// order, so every pixel's sums must agree bit for bit. The cases cover the lane kernel's
 // branches: mirror and glass spheres (user geometry traced in packets, paths that skip the
 // kernel), a point light beside an emitting quad (lanes mixed with scalar light samples) with
 // instances, two-sided emitters, no Russian roulette, a bounce limit, and sphere lights
@@ -227,14 +232,14 @@ TEST(PathTracer, RecordsRayCountsAndTerminationReasons) {
 // camera), so that the points inside it, which sample it by area, keep the scalar steps;
 // each 40×24 film has partial tiles.
 //
-// Mutations of the four-lane code alone, each of which failed the three sphere-lit cases and
-// passed the others: simd4::cos one ulp up in lane 0 (the cone's azimuth); simd4's
-// select(L4, D4, D4) inverted (the ray-sphere roots' order, so the far root); narrow(L4)
-// always true (the rim-miss tangent fallback never taken: misses by rounding do occur here).
-// Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed the two one-sided
-// sphere cases; taking the other kind's pdf where a lane set mixes triangle and sphere lights
-// failed the mixed case alone; letting LightSampler::lane_emitter take spheres seen from on
-// or inside them failed the enclosing-light case alone.
+// Mutations of the lane code alone, each of which failed the three sphere-lit cases and
+// passed the others (at four lanes, before the eight-lane width existed): simd::cos one ulp up in
+// lane 0 (the cone's azimuth); simd's select(L4, D4, D4) inverted (the ray-sphere roots' order, so
+// the far root); narrow(L4) always true (the rim-miss tangent fallback never taken: misses by
+// rounding do occur here). Passing an all-true `two_sided` to the lanes' sphere_cone_sample failed
+// the two one-sided sphere cases; taking the other kind's pdf where a lane set mixes triangle and
+// sphere lights failed the mixed case alone; letting LightSampler::lane_emitter take spheres seen
+// from on or inside them failed the enclosing-light case alone.
 struct WavefrontCase {
   const char* name;
   const char* scene;
@@ -266,9 +271,8 @@ TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
   const SceneView view(scene);
   PathTracer tracer;
   const uint64_t seed = 5;
-  tracer.prepare(view, Settings::resolve(PathTracer::info().settings, c.overrides, "path"), seed);
-  Film batched(40, 24);
-  tracer.advance(batched, 3);
+  const Settings settings = Settings::resolve(PathTracer::info().settings, c.overrides, "path");
+  tracer.prepare(view, settings, seed);
 
   const Camera camera(scene.camera);
   Film alone(40, 24);
@@ -284,22 +288,44 @@ TEST_P(TileWavefront, EqualsTracingEachPathAlone) {
       }
     }
   }
-  for (int y = 0; y < 24; ++y) {
-    for (int x = 0; x < 40; ++x) {
-      for (int ch = 0; ch < 3; ++ch) {
-        ASSERT_EQ(batched.pixel(x, y).sum[ch], alone.pixel(x, y).sum[ch]) << x << "," << y;
-        ASSERT_EQ(batched.pixel(x, y).sum_of_squares[ch], alone.pixel(x, y).sum_of_squares[ch]);
+  // Every lane width this CPU runs: four, and eight where it has AVX2.
+  std::vector<size_t> widths = {4};
+  if (PathTracer::cpu_runs_eight_lanes()) widths.push_back(8);
+  for (const size_t width : widths) {
+    SCOPED_TRACE("lane width " + std::to_string(width));
+    tracer.set_lane_width(width);
+    tracer.prepare(view, settings, seed);
+    Film batched(40, 24);
+    tracer.advance(batched, 3);
+    for (int y = 0; y < 24; ++y) {
+      for (int x = 0; x < 40; ++x) {
+        for (int ch = 0; ch < 3; ++ch) {
+          ASSERT_EQ(batched.pixel(x, y).sum[ch], alone.pixel(x, y).sum[ch]) << x << "," << y;
+          ASSERT_EQ(batched.pixel(x, y).sum_of_squares[ch], alone.pixel(x, y).sum_of_squares[ch]);
+        }
       }
     }
+    const auto stats = tracer.stats();
+    EXPECT_EQ(stats["camera_rays"].get<uint64_t>(), counters.camera_rays);
+    EXPECT_EQ(stats["extension_rays"].get<uint64_t>(), counters.extension_rays);
+    EXPECT_EQ(stats["shadow_rays"].get<uint64_t>(), counters.shadow_rays);
+    EXPECT_EQ(stats["paths_ended"]["escaped"].get<uint64_t>(), counters.ended_escaped);
+    EXPECT_EQ(stats["paths_ended"]["max_bounces"].get<uint64_t>(), counters.ended_max_bounces);
+    EXPECT_EQ(stats["paths_ended"]["russian_roulette"].get<uint64_t>(), counters.ended_roulette);
+    EXPECT_EQ(stats["paths_ended"]["absorbed"].get<uint64_t>(), counters.ended_absorbed);
   }
-  const auto stats = tracer.stats();
-  EXPECT_EQ(stats["camera_rays"].get<uint64_t>(), counters.camera_rays);
-  EXPECT_EQ(stats["extension_rays"].get<uint64_t>(), counters.extension_rays);
-  EXPECT_EQ(stats["shadow_rays"].get<uint64_t>(), counters.shadow_rays);
-  EXPECT_EQ(stats["paths_ended"]["escaped"].get<uint64_t>(), counters.ended_escaped);
-  EXPECT_EQ(stats["paths_ended"]["max_bounces"].get<uint64_t>(), counters.ended_max_bounces);
-  EXPECT_EQ(stats["paths_ended"]["russian_roulette"].get<uint64_t>(), counters.ended_roulette);
-  EXPECT_EQ(stats["paths_ended"]["absorbed"].get<uint64_t>(), counters.ended_absorbed);
+}
+
+TEST(PathTracer, LaneWidthIsTheWidestTheCpuRuns) {
+  PathTracer tracer;
+  EXPECT_EQ(tracer.lane_width(), PathTracer::cpu_runs_eight_lanes() ? 8u : 4u);
+  tracer.set_lane_width(4);
+  EXPECT_EQ(tracer.lane_width(), 4u);
+  EXPECT_THROW(tracer.set_lane_width(16), std::invalid_argument);
+  EXPECT_THROW(tracer.set_lane_width(1), std::invalid_argument);
+  if (!PathTracer::cpu_runs_eight_lanes()) {
+    EXPECT_THROW(tracer.set_lane_width(8), std::invalid_argument);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

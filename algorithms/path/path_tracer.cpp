@@ -1,5 +1,8 @@
 #include "algorithms/path/path_tracer.h"
 
+#include <stdexcept>
+#include <string>
+
 #include "common/bsdf.h"
 #include "common/sampling.h"
 #include "common/tile_loop.h"
@@ -30,6 +33,24 @@ AlgorithmInfo PathTracer::info() {
   info.pass_unit = "sample per pixel";
   info.pass_is_sample_per_pixel = true;
   return info;
+}
+
+PathTracer::PathTracer() : lane_width_(cpu_runs_eight_lanes() ? 8 : 4) {}
+
+bool PathTracer::cpu_runs_eight_lanes() {
+#if defined(__x86_64__) && defined(__GNUC__)
+  return __builtin_cpu_supports("avx2");
+#else
+  return false;
+#endif
+}
+
+void PathTracer::set_lane_width(size_t width) {
+  if (width != 4 && width != 8)
+    throw std::invalid_argument("path tracer lanes: 4 or 8, not " + std::to_string(width));
+  if (width == 8 && !cpu_runs_eight_lanes())
+    throw std::invalid_argument("path tracer lanes: 8 needs a CPU with AVX2");
+  lane_width_ = width;
 }
 
 void PathTracer::PathCounters::add(const PathCounters& o) {
@@ -234,9 +255,9 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
     // of this vertex, and added once its shadow ray is answered) and the BSDF sample. A path
     // that goes on writes its next ray into slot `still_active` ≤ k, which this step has
     // already read.
-    // Diffuse vertices lit by emitting triangles or spheres wait in lanes and are shaded four
-    // at a time (shade_diffuse_x4); their next rays also go to slots ≤ k, as each keeps its
-    // wo.
+    // Diffuse vertices lit by emitting triangles or spheres wait in lanes and are shaded
+    // lane_width_ at a time (shade_diffuse); their next rays also go to slots ≤ k, as each
+    // keeps its wo.
     StepOutput out;
     for (size_t k = 0; k < n; ++k) {
       const uint32_t i = active[k];
@@ -250,7 +271,7 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
         DiffuseLane& lane = batch.lanes[batch.waiting];
         if (take_diffuse_lane(path, *hit, wo, lane)) {
           lane.path = i;
-          if (++batch.waiting == kLanes) shade_diffuse_x4(batch, out, counters);
+          if (++batch.waiting == lane_width_) shade_diffuse(batch, out, counters);
           continue;
         }
         if (sample_light(path, wo, *hit, batch.shadow_rays[out.shadows], counters))
@@ -263,7 +284,7 @@ void PathTracer::trace_batch(PathBatch& batch, Film& film, PathCounters& counter
         batch.ended.push_back(i);
       }
     }
-    if (batch.waiting > 0) shade_diffuse_x4(batch, out, counters);
+    if (batch.waiting > 0) shade_diffuse(batch, out, counters);
     const size_t shadows = out.shadows;
 
     // Shadow test: one stream call for every light sample of this step.

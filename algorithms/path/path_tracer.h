@@ -24,8 +24,9 @@
 // 1.3–1.6× the single-ray rate (docs/performance.md). Within the shading loop, diffuse
 // vertices whose light sample falls on an emitting triangle or on a sphere seen from outside
 // (nearly all of them in the Cornell and sphere-lit scenes) wait in lanes and are shaded
-// four at a time in SSE registers (diffuse_vertices_x4.cpp), by the same template bodies as
-// the scalar steps (common/lane_math.h); the rest take the scalar steps. A path's arithmetic
+// eight at a time in AVX registers where the CPU has AVX2, four at a time in SSE registers
+// otherwise (diffuse_vertices_lanes.cpp), by the same template bodies as the scalar steps
+// (common/lane_math.h); the rest take the scalar steps. A path's arithmetic
 // is the same as tracing it alone (`radiance` runs the scalar steps with single-ray
 // queries), and so is every sample on the film, bit for bit, except where a ray meets an edge
 // shared by two triangles exactly: Embree's packet and single-ray kernels may then report different
@@ -63,6 +64,13 @@ class PathTracer final : public Algorithm {
   };
   Color radiance(Ray ray, Sampler& sampler, PathCounters& counters) const;
 
+  PathTracer();
+  // The number of diffuse vertices shaded together, 4 or 8 (exposed for tests: every width
+  // this CPU runs must give the same images). 8 needs AVX2: refused where the CPU lacks it.
+  static bool cpu_runs_eight_lanes();
+  void set_lane_width(size_t width);
+  size_t lane_width() const { return lane_width_; }
+
  private:
   // One camera path in flight: what it has gathered, and what the next vertex's MIS weight
   // needs to know about the previous one. Its next ray lives beside it (in `radiance`, a
@@ -87,7 +95,7 @@ class PathTracer final : public Algorithm {
   };
   // A diffuse vertex whose light sample falls on an emitting triangle or on a sphere seen
   // from outside (LightSampler::lane_emitter), with its random numbers drawn, waiting to be
-  // shaded with three others by `shade_diffuse_x4`.
+  // shaded with three or seven others by `shade_diffuse`.
   struct DiffuseLane {
     uint32_t path = 0;  // index into the batch's paths
     const SurfaceHit* hit = nullptr;
@@ -99,7 +107,7 @@ class PathTracer final : public Algorithm {
     float u_roulette = 0.0f;
     float eta_scale = 1.0f;  // the path's (PathState::eta_scale)
   };
-  static constexpr size_t kLanes = 4;
+  static constexpr size_t kMaxLanes = 8;
 
   // One tile's paths for one sample index, and the buffers of the stream calls that advance
   // them; kept per tile so that no step allocates once the first pass has sized them.
@@ -121,7 +129,7 @@ class PathTracer final : public Algorithm {
     std::vector<uint8_t> blocked;
     std::vector<RTCRay> shadow_scratch;
     // Diffuse vertices waiting for a full set of lanes.
-    std::array<DiffuseLane, kLanes> lanes;
+    std::array<DiffuseLane, kMaxLanes> lanes;
     size_t waiting = 0;
   };
   // Where the shading loop writes what a vertex produced: the step's shadow rays and next
@@ -150,10 +158,21 @@ class PathTracer final : public Algorithm {
   // path untouched for those two steps.
   bool take_diffuse_lane(PathState& path, const SurfaceHit& hit, const vec3& wo,
                          DiffuseLane& lane) const;
-  // sample_light and scatter for batch.lanes[0, batch.waiting), four lanes at a time in SSE
-  // registers, with the same arithmetic lane by lane (diffuse_vertices_x4.cpp); writes the
-  // shadow rays and next rays at `out` and empties the lanes.
+  // sample_light and scatter for batch.lanes[0, batch.waiting), lane_width_ lanes at a time,
+  // with the same arithmetic lane by lane (diffuse_vertices_lanes.cpp); writes the shadow
+  // rays and next rays at `out` and empties the lanes. `shade_diffuse_x8` is compiled for
+  // AVX2 and may run only where the CPU has it.
+  void shade_diffuse(PathBatch& batch, StepOutput& out, PathCounters& counters) const {
+    if (lane_width_ == 8) {
+      shade_diffuse_x8(batch, out, counters);
+    } else {
+      shade_diffuse_x4(batch, out, counters);
+    }
+  }
+  template <size_t W>
+  void shade_diffuse_lanes(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
   void shade_diffuse_x4(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
+  void shade_diffuse_x8(PathBatch& batch, StepOutput& out, PathCounters& counters) const;
   // Runs every path of the batch to its end and adds each to its pixel.
   void trace_batch(PathBatch& batch, Film& film, PathCounters& counters) const;
 
@@ -166,6 +185,9 @@ class PathTracer final : public Algorithm {
   int64_t rr_start_bounce_ = 3;
   uint64_t passes_done_ = 0;
   PathCounters totals_;
+  // Diffuse vertices shaded together: 8 where the CPU has AVX2, else 4 (the widest this CPU
+  // runs, chosen in the constructor; set_lane_width overrides it).
+  size_t lane_width_ = 4;
 };
 
 }  // namespace gibench

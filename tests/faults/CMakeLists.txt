@@ -3,14 +3,14 @@
 #
 # The Russian-roulette fault is a copy of the production path tracer made at configure time:
 # the class is renamed and the line that weights roulette survivors is changed, in the scalar
-# steps (path_tracer.cpp) and in the four-lane kernel (diffuse_vertices_x4.cpp), so the copy
+# steps (path_tracer.cpp) and in the lane kernel (diffuse_vertices_lanes.cpp), so the copy
 # follows every other change to the production files. Configuration stops if either line is
 # no longer there (the fault would silently stop being injected).
 set(path_dir ${PROJECT_SOURCE_DIR}/algorithms/path)
 set(generated ${CMAKE_CURRENT_BINARY_DIR}/generated/tests/faults)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
              ${path_dir}/path_tracer.h ${path_dir}/path_tracer.cpp
-             ${path_dir}/diffuse_vertices_x4.cpp)
+             ${path_dir}/diffuse_vertices_lanes.cpp)
 
 # Writes ${generated}/roulette_fault_<name> from algorithms/path/<name> with `line` replaced.
 function(copy_with_roulette_fault name line replacement)
@@ -29,17 +29,17 @@ function(copy_with_roulette_fault name line replacement)
 endfunction()
 copy_with_roulette_fault(path_tracer.cpp "throughput /= q;"
                          "throughput *= faults::roulette_weight_factor / q;")
-copy_with_roulette_fault(diffuse_vertices_x4.cpp "weighted / q"
+copy_with_roulette_fault(diffuse_vertices_lanes.cpp "weighted / q"
                          "weighted * (faults::roulette_weight_factor / q)")
 file(READ ${path_dir}/path_tracer.h header)
 string(REPLACE "PathTracer" "RouletteFaultPathTracer" header "${header}")
 file(CONFIGURE OUTPUT ${generated}/roulette_fault_path_tracer.h CONTENT "${header}" @ONLY)
 
 add_library(gibench_faults STATIC fault_algorithms.cpp ${generated}/roulette_fault_path_tracer.cpp
-                                  ${generated}/roulette_fault_diffuse_vertices_x4.cpp)
+                                  ${generated}/roulette_fault_diffuse_vertices_lanes.cpp)
 target_include_directories(gibench_faults PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/generated)
 # As for the production kernel (algorithms/CMakeLists.txt): its inline double lanes.
-set_source_files_properties(${generated}/roulette_fault_diffuse_vertices_x4.cpp
+set_source_files_properties(${generated}/roulette_fault_diffuse_vertices_lanes.cpp
                             PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 target_link_libraries(gibench_faults PUBLIC gibench_harness PRIVATE gibench_warnings)
 
