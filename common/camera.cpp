@@ -64,12 +64,18 @@ vec3 Camera::image_plane_point(float x, float y) const {
 
 Ray Camera::generate_ray(float x, float y) const {
   Ray ray;
-  ray.origin = position_;
+  generate_ray(x, y, ray);
+  return ray;
+}
+
+void Camera::generate_ray(float x, float y, Ray& out) const {
+  out.origin = position_;
   // s − C formed without C: with the camera far from the origin (|C| = 1e7, where the float
   // spacing is 1) the world-space image-plane point would round to whole units and the
   // directions with it (found by `gibench stress`, scale sweep at 1e6 and 1e7).
-  ray.direction = glm::normalize(corner_offset_ + (x * delta_u_) * u_ - (y * delta_v_) * v_);
-  return ray;
+  out.direction = glm::normalize(corner_offset_ + (x * delta_u_) * u_ - (y * delta_v_) * v_);
+  out.t_min = 0.0f;
+  out.t_max = kInfinity;
 }
 
 }  // namespace gibench

@@ -25,6 +25,10 @@ class Camera {
 
   // Ray C + t·(P − C) with the direction normalised, so t measures distance.
   Ray generate_ray(float x, float y) const;
+  // The same, written into `out` (every field), for a slot of a ray buffer: assigning the
+  // returned Ray instead copies it through the stack, narrow stores read back by wider loads
+  // that wait for them (docs/performance.md, round 8).
+  void generate_ray(float x, float y, Ray& out) const;
 
   // Light tracing's view of the camera (Veach 1997, §10.3.4; pbrt-v4 §5.4.1). The pixel
   // value the film estimates is the mean radiance along rays through uniform points of the

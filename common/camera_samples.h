@@ -23,13 +23,18 @@ struct CameraSample {
   Sampler sampler;
   Ray ray;
 };
+// The jitter and the camera ray of a sample whose sampler `sampler` is fresh (no number
+// drawn yet), the ray written into `ray`: the in-place form of camera_sample, for an
+// algorithm that keeps the sampler and the ray in its own buffers.
+inline void start_camera_sample(const Camera& camera, int x, int y, Sampler& sampler, Ray& ray) {
+  const vec2 jitter = sampler.next_2d();
+  camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y, ray);
+}
 inline CameraSample camera_sample(const Camera& camera, uint64_t seed, uint64_t stream, int x,
                                   int y, uint64_t pixel, uint64_t sample) {
-  Sampler sampler(seed, pixel, sample, stream);
-  const vec2 jitter = sampler.next_2d();
-  const Ray ray =
-      camera.generate_ray(static_cast<float>(x) + jitter.x, static_cast<float>(y) + jitter.y);
-  return {sampler, ray};
+  CameraSample out{Sampler(seed, pixel, sample, stream), Ray{}};
+  start_camera_sample(camera, x, y, out.sampler, out.ray);
+  return out;
 }
 
 // Calls body(x, y, pixel, ray, sampler) for the samples [first, first + count) of every

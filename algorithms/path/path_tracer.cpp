@@ -321,9 +321,10 @@ void PathTracer::advance(Film& film, int passes) {
           for (int y = tile.y0; y < tile.y1; ++y) {
             for (int x = tile.x0; x < tile.x1; ++x) {
               const uint64_t pixel = static_cast<uint64_t>(y) * width + static_cast<uint64_t>(x);
-              const CameraSample sample = camera_sample(camera, seed_, 0, x, y, pixel, s);
-              batch.rays.push_back(sample.ray);
-              batch.paths.emplace_back(sample.sampler);
+              // camera_sample in place: the sampler and the ray built where the batch keeps
+              // them, not copied there (a copy's loads wait for its narrower stores).
+              PathState& path = batch.paths.emplace_back(seed_, pixel, s);
+              start_camera_sample(camera, x, y, path.sampler, batch.rays.emplace_back());
               batch.pixels.emplace_back(x, y);
             }
           }

@@ -78,6 +78,8 @@ class PathTracer final : public Algorithm {
   // Embree call reads it.
   struct PathState {
     explicit PathState(const Sampler& s) : sampler(s) {}
+    // A camera path's state with its sampler keyed as camera_sample's (camera_samples.h).
+    PathState(uint64_t seed, uint64_t pixel, uint64_t sample) : sampler(seed, pixel, sample) {}
     Sampler sampler;
     Color radiance{0.0f};
     Color throughput{1.0f};
