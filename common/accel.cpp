@@ -62,8 +62,8 @@ Color SurfaceHit::emitted_radiance(const vec3& towards_viewer,
   return Color(0.0f);
 }
 
-SceneView::SceneView(const Scene& scene)
-    : scene_(scene), device_(std::make_unique<EmbreeDevice>()) {
+SceneView::SceneView(const Scene& scene, const std::string& embree_config)
+    : scene_(scene), device_(std::make_unique<EmbreeDevice>(embree_config)) {
   for (const Prototype& prototype : scene.prototypes) {
     auto layer = std::make_unique<Layer>();
     build_layer(*layer, prototype.shapes);

@@ -57,7 +57,10 @@ class EmbreeDevice;
 
 class SceneView {
  public:
-  explicit SceneView(const Scene& scene);
+  // `embree_config` is Embree's device configuration (rtcNewDevice): empty for its defaults,
+  // which run the widest instruction set the CPU has; "isa=sse4.2", "isa=avx2", ... cap it
+  // (tests run every query kind on every ISA the CPU has).
+  explicit SceneView(const Scene& scene, const std::string& embree_config = {});
   ~SceneView();
   SceneView(const SceneView&) = delete;
   SceneView& operator=(const SceneView&) = delete;

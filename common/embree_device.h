@@ -13,11 +13,14 @@ namespace gibench {
 
 class EmbreeDevice {
  public:
-  EmbreeDevice() {
-    device_ = rtcNewDevice(nullptr);
+  // `config` is Embree's device configuration (rtcNewDevice), for example "isa=avx2" to cap
+  // the kernels' instruction set; empty for Embree's defaults.
+  explicit EmbreeDevice(const std::string& config = {}) {
+    device_ = rtcNewDevice(config.empty() ? nullptr : config.c_str());
     if (device_ == nullptr)
-      throw std::runtime_error("Embree: cannot create a device (" +
-                               error_name(rtcGetDeviceError(nullptr)) + ")");
+      throw std::runtime_error("Embree: cannot create a device" +
+                               (config.empty() ? std::string() : " with \"" + config + "\"") +
+                               " (" + error_name(rtcGetDeviceError(nullptr)) + ")");
     rtcSetDeviceErrorFunction(device_, &EmbreeDevice::on_error, this);
   }
   ~EmbreeDevice() { rtcReleaseDevice(device_); }

@@ -357,7 +357,10 @@ TEST(Occlusion, SpawningIntoAUsedRayOverwritesEveryField) {
 // A coherent stream is traced as packets, in which Embree hands the analytic shapes' callbacks
 // several rays at once: a callback that handled one lane only made whole packets miss the
 // spheres (caught here, in the path tracer's camera rays).
-TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
+namespace {
+// A sphere, a torus, a quad and an instance of a sphere: every shape kind Embree sees (user
+// geometry, triangles, instances).
+Scene every_shape_kind_scene() {
   Scene scene = empty_scene();
   scene.shapes.push_back(make_sphere(vec3(-1.5f, 0.0f, 6.0f), 1.0f, 0));
   Shape torus;
@@ -374,8 +377,11 @@ TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
   Instance instance;
   instance.object_to_world = glm::translate(mat4(1.0f), vec3(0.0f, 1.8f, 5.0f));
   scene.instances.push_back(instance);
-  const SceneView view(scene);
+  return scene;
+}
 
+// Stream and single-ray queries of every kind over every_shape_kind_scene(), compared.
+void expect_streams_match_single_rays(const SceneView& view) {
   // A 32×32 grid of camera-like rays from the origin, in scanline order (coherent). The grid
   // is offset so that no ray meets the quad's diagonal exactly: on an edge shared by two
   // triangles, Embree's packet and single-ray kernels may each report either triangle.
@@ -418,6 +424,51 @@ TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
     EXPECT_GT(blocked_count, 0u);
     EXPECT_LT(blocked_count, shadows.size());
   }
+}
+}  // namespace
+
+TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
+  const Scene scene = every_shape_kind_scene();
+  const SceneView view(scene);
+  expect_streams_match_single_rays(view);
+}
+
+// Every query kind SceneView offers, on every Embree ISA this CPU runs, over instanced
+// analytic shapes. Flagged coherent, Embree 3.13.5's AVX-512 occlusion streams over such a
+// scene once never returned in 7 of 15 runs (docs/performance.md), which is why
+// SceneView::occluded_stream never flags its rays coherent. Were that guard dropped, this
+// test would hang on an AVX-512 CPU until ctest's timeout (tests/CMakeLists.txt) ends it;
+// each ISA's queries run 15 times. It also checks that each ISA's packet and stream kernels
+// answer as its single-ray ones.
+TEST(RayStreams, EveryQueryKindReturnsOnEveryEmbreeIsa) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  struct Isa {
+    const char* name;
+    bool supported;
+  };
+  // Embree 3's names; its "avx512" kernels need the Skylake-SP subset.
+  const Isa isas[] = {
+      {"sse2", true},
+      {"sse4.2", __builtin_cpu_supports("sse4.2") != 0},
+      {"avx", __builtin_cpu_supports("avx") != 0},
+      {"avx2", __builtin_cpu_supports("avx2") != 0},
+      {"avx512", __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512cd") &&
+                     __builtin_cpu_supports("avx512dq") && __builtin_cpu_supports("avx512bw") &&
+                     __builtin_cpu_supports("avx512vl")},
+  };
+  const Scene scene = every_shape_kind_scene();
+  int tested = 0;
+  for (const Isa& isa : isas) {
+    if (!isa.supported) continue;
+    SCOPED_TRACE(std::string("isa=") + isa.name);
+    const SceneView view(scene, std::string("isa=") + isa.name);
+    for (int run = 0; run < 15; ++run) expect_streams_match_single_rays(view);
+    ++tested;
+  }
+  EXPECT_GE(tested, 2);  // sse2 and at least sse4.2 on any x86-64 CPU of this century
+#else
+  GTEST_SKIP() << "Embree ISAs are chosen by x86 CPU features";
+#endif
 }
 
 }  // namespace
