@@ -37,7 +37,6 @@ namespace gibench::simd {
 
 template <size_t W>
 struct Lanes {
-  static constexpr size_t width = W;
   typedef float Float __attribute__((vector_size(4 * W)));    // W floats
   typedef int32_t Mask __attribute__((vector_size(4 * W)));   // W lane masks (0 or −1)
   typedef uint32_t Bits __attribute__((vector_size(4 * W)));  // W floats' bit patterns
@@ -48,6 +47,12 @@ struct Lanes {
   typedef int64_t DMask __attribute__((vector_size(8 * W)));
   typedef uint64_t DBits __attribute__((vector_size(8 * W)));
 };
+
+// What a type that is not a lane vector maps to: no types at all, so that a helper's
+// signature naming LanesFor<float>::Mask fails substitution quietly (SFINAE) when overload
+// resolution tries it for a scalar, instead of declaring a zero-size vector.
+template <>
+struct Lanes<0> {};
 
 // Which Lanes a vector type belongs to (W is not deducible from Lanes<W>::Float, so the
 // widths are searched).
@@ -77,14 +82,13 @@ template <class T>
 using LanesFor = Lanes<width_of<T>>;
 
 template <class T>
-concept FloatLanes = width_of<T>
-!= 0 && std::is_same_v<T, typename LanesFor<T>::Float>;
+concept FloatLanes = (width_of<T> != 0) && std::is_same_v<T, typename LanesFor<T>::Float>;
 template <class T>
-concept MaskLanes = width_of<T>
-!= 0 && std::is_same_v<T, typename LanesFor<T>::Mask>;
+concept MaskLanes = (width_of<T> != 0) && std::is_same_v<T, typename LanesFor<T>::Mask>;
 template <class T>
-concept DoubleLanes = width_of<T>
-!= 0 && std::is_same_v<T, typename LanesFor<T>::Double>;
+concept DoubleLanes = (width_of<T> != 0) && std::is_same_v<T, typename LanesFor<T>::Double>;
+template <class T>
+concept DoubleMaskLanes = (width_of<T> != 0) && std::is_same_v<T, typename LanesFor<T>::DMask>;
 
 using F4 = Lanes<4>::Float;
 using I4 = Lanes<4>::Mask;
@@ -204,9 +208,8 @@ template <DoubleLanes D>
 inline typename LanesFor<D>::Float narrow(D v) {
   return __builtin_convertvector(v, typename LanesFor<D>::Float);
 }
-template <class L>
-requires(width_of<L> != 0 && std::is_same_v<L, typename LanesFor<L>::DMask>) inline
-    typename LanesFor<L>::Mask narrow(L mask) {
+template <DoubleMaskLanes L>
+inline typename LanesFor<L>::Mask narrow(L mask) {
   return __builtin_convertvector(mask, typename LanesFor<L>::Mask);
 }
 
