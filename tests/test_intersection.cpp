@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "common/accel.h"
@@ -431,6 +433,25 @@ TEST(RayStreams, MatchSingleRayQueriesForEveryShapeKind) {
   const Scene scene = every_shape_kind_scene();
   const SceneView view(scene);
   expect_streams_match_single_rays(view);
+}
+
+// An Embree configuration that cannot make a device is refused with Embree's reason and the
+// configuration named, before any geometry is built.
+TEST(RayStreams, AnIsaTheCpuLacksIsAClearError) {
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+  if (__builtin_cpu_supports("avx512f")) GTEST_SKIP() << "this CPU runs every Embree ISA";
+  const Scene scene = every_shape_kind_scene();
+  try {
+    const SceneView view(scene, "isa=avx512");
+    FAIL() << "a device with AVX-512 kernels on a CPU without AVX-512";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find("\"isa=avx512\""), std::string::npos) << message;
+    EXPECT_NE(message.find("unsupported CPU"), std::string::npos) << message;
+  }
+#else
+  GTEST_SKIP() << "Embree ISAs are chosen by x86 CPU features";
+#endif
 }
 
 // Every query kind SceneView offers, on every Embree ISA this CPU runs, over instanced
